@@ -1,0 +1,470 @@
+"""Compiled loops of the block model. Plain arrays in, arrays mutated in place.
+
+Nothing here validates or allocates per step: :class:`~landlab_mdslide.md.model.BlockModel`
+owns the arrays, checks its inputs and turns the status codes returned here into exceptions.
+
+Layout of the small bookkeeping arrays (all int64 unless noted):
+
+``clock``     ``[step, water_step_base, run_start]``
+``counters``  ``[n_moving, n_started, n_stopped, n_broken]`` (started/stopped since last record)
+``nlist``     ``[n_pairs, rebuild_requested]``
+``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, viscosity, v_threshold,
+              break_force, min_distance, skin]``
+``info``      ``[status, step, block_i, block_j]`` filled when a run stops on an error
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .forces import pair_energy, pair_force, wet_friction
+from .parameters import CUTOFF_TOLERANCE
+
+OK, PAIR_OVERFLOW, TOO_CLOSE, NOT_FINITE, STEP_TOO_LONG = 0, 1, 2, 3, 4
+
+# fparams slots
+DT, SPACING, STIFFNESS, EXPONENT, CUTOFF, VISCOSITY, V_THRESHOLD = 0, 1, 2, 3, 4, 5, 6
+BREAK_FORCE, MIN_DISTANCE, SKIN = 7, 8, 9
+N_FPARAMS = 10
+
+# columns of the per-record scalars
+KE, PE, N_MOVING, N_STARTED, N_STOPPED, N_BROKEN, X_COM, Y_COM = range(8)
+N_SCALARS = 8
+
+_INV_E = math.exp(-1.0)
+
+
+@njit(cache=True)
+def _zone(x, y, geom, nsx, nsy):
+    ix = int(math.floor((x - geom[0]) / geom[2]))
+    iy = int(math.floor((y - geom[1]) / geom[2]))
+    return min(max(ix, 0), nsx - 1), min(max(iy, 0), nsy - 1)
+
+
+@njit(cache=True)
+def _water(i, step, clock, water_base, water_rate):
+    return water_base[i] + (step - clock[1]) * water_rate[i]
+
+
+@njit(cache=True)
+def _block_terms(i, water, x, y, vx, vy, fx, fy, mass, water_ref, surf, geom, viscosity):
+    """Active force, static threshold and dynamic-friction deceleration of block ``i``.
+
+    Paper eq. "condition": ``F_a = F_g + sum_j F_ij - mu v`` with ``F_g = m* g_t`` (eq. 1,
+    ``m* = m + w``); threshold ``F_s + c' = m* g cos(alpha) mu_s,eff + c'`` (eq. 3 corrected);
+    dynamic friction deceleration ``g cos(alpha) mu_d,eff`` (eq. 4 corrected: the paper drops
+    ``g``; its direction is applied by :func:`_kick`).
+    """
+    ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
+    m_star = mass[i] + water
+    mu_s = wet_friction(surf[0, ix, iy], surf[1, ix, iy], water, water_ref[i])
+    mu_d = wet_friction(surf[2, ix, iy], surf[3, ix, iy], water, water_ref[i])
+    g_normal = surf[7, ix, iy]
+    fa_x = m_star * surf[5, ix, iy] + fx[i] - viscosity * vx
+    fa_y = m_star * surf[6, ix, iy] + fy[i] - viscosity * vy
+    threshold = m_star * g_normal * mu_s + surf[4, ix, iy]
+    return m_star, fa_x, fa_y, threshold, g_normal * mu_d
+
+
+@njit(cache=True)
+def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
+    """Half kick ``v += h a`` with dynamic friction that never reverses the velocity.
+
+    A block faster than ``v_threshold`` feels friction against its velocity at the start of
+    the kick; the friction removes at most the velocity component along that direction. A
+    slower moving block feels friction against the other forces, capped at their size.
+    """
+    speed = math.hypot(vx, vy)
+    if speed > 0.0 and speed >= v_threshold:
+        ex = vx / speed
+        ey = vy / speed
+        nvx = vx + h * ax
+        nvy = vy + h * ay
+        along = nvx * ex + nvy * ey
+        dv = h * a_friction
+        if along > dv:
+            nvx -= dv * ex
+            nvy -= dv * ey
+        elif along > 0.0:
+            nvx -= along * ex
+            nvy -= along * ey
+        return nvx, nvy
+    a = math.hypot(ax, ay)
+    if a == 0.0:
+        return vx, vy
+    scale = (a - min(a_friction, a)) / a
+    return vx + h * ax * scale, vy + h * ay * scale
+
+
+@njit(cache=True)
+def find_pairs(x, y, r_max, bond_ptr, bond_adj, bond_adj_id, bond_alive, out_i, out_j):
+    """Pairs closer than ``r_max`` that are not intact bonds, in O(N log N).
+
+    Blocks are binned into square cells of side ``r_max`` and sorted by cell key; each block
+    then scans its own cell and four of its eight neighbour cells (a half stencil, so each
+    pair is seen once) through binary search on the sorted keys. Writes at most
+    ``out_i.size`` pairs and returns how many pairs there are (more than the capacity means
+    the caller must grow ``out_i, out_j`` and call again).
+    """
+    n = x.size
+    if n < 2:
+        return 0
+    xmin, ymin, ymax = x.min(), y.min(), y.max()
+    ncy = int((ymax - ymin) / r_max) + 3
+    keys = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        keys[i] = (int((x[i] - xmin) / r_max) + 1) * ncy + int((y[i] - ymin) / r_max) + 1
+    order = np.argsort(keys, kind="mergesort")
+    skeys = keys[order]
+    r2max = r_max * r_max
+    capacity = out_i.size
+    count = 0
+    for a in range(n):
+        i = order[a]
+        k = skeys[a]
+        lo2 = np.searchsorted(skeys, k + ncy - 1)
+        hi2 = np.searchsorted(skeys, k + ncy + 2)
+        hi1 = np.searchsorted(skeys, k + 2)
+        for rng in range(2):
+            lo, hi = (a + 1, hi1) if rng == 0 else (lo2, hi2)
+            for b in range(lo, hi):
+                j = order[b]
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                if dx * dx + dy * dy > r2max:
+                    continue
+                bonded = False
+                for s in range(bond_ptr[i], bond_ptr[i + 1]):
+                    if bond_adj[s] == j and bond_alive[bond_adj_id[s]]:
+                        bonded = True
+                        break
+                if bonded:
+                    continue
+                if count < capacity:
+                    out_i[count] = i
+                    out_j[count] = j
+                count += 1
+    return count
+
+
+@njit(cache=True)
+def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j,
+                n_pairs, fparams, info):
+    """Pair forces of all blocks into ``fx, fy`` (Newton's third law, each pair once).
+
+    Intact bonds use their own rest length (the initial distance of the pair, so the initial
+    state is force-free) and break when stretched past ``rest * cutoff / spacing`` or, when
+    ``break_force`` is finite, when their tension exceeds it. Other pairs interact at rest
+    length ``spacing`` within the inclusive ``cutoff``. Returns the number of bonds broken in
+    this call, or -1 when two blocks came closer than ``min_distance`` (``info`` names them).
+    """
+    fx[:] = 0.0
+    fy[:] = 0.0
+    spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
+    r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
+    stretch_max = r_cut / spacing
+    break_force, r_min = fparams[BREAK_FORCE], fparams[MIN_DISTANCE]
+    broken = 0
+    for m in range(bond_i.size):
+        if not bond_alive[m]:
+            continue
+        i, j = bond_i[m], bond_j[m]
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
+        r = math.sqrt(dx * dx + dy * dy)
+        if r < r_min:
+            info[2], info[3] = i, j
+            return -1
+        rest = bond_rest[m]
+        f = pair_force(r, rest, k, b)
+        if r > rest * stretch_max or -f > break_force:
+            bond_alive[m] = 0
+            broken += 1
+            continue
+        f /= r
+        fx[i] += f * dx
+        fy[i] += f * dy
+        fx[j] -= f * dx
+        fy[j] -= f * dy
+    r2_cut = r_cut * r_cut
+    for p in range(n_pairs):
+        i, j = pair_i[p], pair_j[p]
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
+        r2 = dx * dx + dy * dy
+        if r2 > r2_cut:
+            continue
+        r = math.sqrt(r2)
+        if r < r_min:
+            info[2], info[3] = i, j
+            return -1
+        f = pair_force(r, spacing, k, b) / r
+        fx[i] += f * dx
+        fy[i] += f * dy
+        fx[j] -= f * dx
+        fy[j] -= f * dy
+    return broken
+
+
+@njit(cache=True)
+def potential_energy(x, y, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j, n_pairs,
+                     fparams):
+    """Total pair energy: intact bonds about their rest length, other pairs within cutoff."""
+    spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
+    r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
+    energy = 0.0
+    for m in range(bond_i.size):
+        if bond_alive[m]:
+            i, j = bond_i[m], bond_j[m]
+            energy += pair_energy(math.hypot(x[i] - x[j], y[i] - y[j]), bond_rest[m], k, b)
+    for p in range(n_pairs):
+        i, j = pair_i[p], pair_j[p]
+        r = math.hypot(x[i] - x[j], y[i] - y[j])
+        if r <= r_cut:
+            energy += pair_energy(r, spacing, k, b)
+    return energy
+
+
+@njit(cache=True)
+def _write_record(row, step, clock, x, y, vx, vy, moving, mass, water_base, water_rate,
+                  counters, energy, rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar):
+    kinetic = 0.0
+    mx = 0.0
+    my = 0.0
+    m_total = 0.0
+    for i in range(x.size):
+        m_star = mass[i] + _water(i, step, clock, water_base, water_rate)
+        kinetic += 0.5 * m_star * (vx[i] * vx[i] + vy[i] * vy[i])
+        mx += m_star * x[i]
+        my += m_star * y[i]
+        m_total += m_star
+    rec_x[row, :] = x
+    rec_y[row, :] = y
+    rec_vx[row, :] = vx
+    rec_vy[row, :] = vy
+    rec_moving[row, :] = moving
+    rec_scalar[row, KE] = kinetic
+    rec_scalar[row, PE] = energy
+    rec_scalar[row, N_MOVING] = counters[0]
+    rec_scalar[row, N_STARTED] = counters[1]
+    rec_scalar[row, N_STOPPED] = counters[2]
+    rec_scalar[row, N_BROKEN] = counters[3]
+    rec_scalar[row, X_COM] = mx / m_total
+    rec_scalar[row, Y_COM] = my / m_total
+    counters[1] = 0
+    counters[2] = 0
+
+
+@njit(cache=True)
+def next_trigger_step(step, step_end, clock, x, y, fx, fy, mass, water_base, water_rate,
+                      water_ref, surf, geom, viscosity):
+    """First step in ``(step, step_end]`` at which a static block would start to move.
+
+    Used while every block is static: positions and pair forces are then frozen, so a block's
+    stability margin ``|F_a| - (F_s + c')`` depends on its water only. The search advances
+    conservatively with a Lipschitz bound of the margin per step, ``L = dw (|g_t| + g_n
+    (mu_s + (mu_s - mu_slow)(m / w_ref + 1/e)))``, so it never steps over a crossing, and
+    evaluates the margin with the very function the stepping uses, so both agree on the step.
+    Returns ``step_end + 1`` when no block triggers.
+    """
+    best = step_end + 1
+    for i in range(x.size):
+        ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
+        rate = water_rate[i]
+        g_t = math.hypot(surf[5, ix, iy], surf[6, ix, iy])
+        g_n = surf[7, ix, iy]
+        mu_dry, mu_wet = surf[0, ix, iy], surf[1, ix, iy]
+        p_mag = math.hypot(fx[i], fy[i])
+        lipschitz = rate * (
+            g_t + g_n * (mu_dry + (mu_dry - mu_wet) * (mass[i] / water_ref[i] + _INV_E))
+        ) * (1.0 + 1e-9)
+        k = step + 1
+        while k < best:
+            w = _water(i, k, clock, water_base, water_rate)
+            m_star, fa_x, fa_y, threshold, _ = _block_terms(
+                i, w, x, y, 0.0, 0.0, fx, fy, mass, water_ref, surf, geom, viscosity
+            )
+            margin = math.hypot(fa_x, fa_y) - threshold
+            if margin >= 0.0:
+                best = k
+                break
+            if lipschitz == 0.0:
+                break
+            # the margin is bounded above by m*(|g_t| - g_n mu_wet) + |P| - c', which only
+            # falls with wetting when |g_t| <= g_n mu_wet: then a negative bound is final
+            if g_t <= g_n * mu_wet and (
+                m_star * (g_t - g_n * mu_wet) + p_mag - surf[4, ix, iy] < 0.0
+            ):
+                break
+            jump = -margin / lipschitz
+            if jump >= best - k:
+                break
+            k += max(1, int(jump))
+    return best
+
+
+@njit(cache=True)
+def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, mass, water_base, water_rate, water_ref,
+          surf, geom, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j, nlist, fparams,
+          info):
+    """Forces and accelerations of the current state (before the first step)."""
+    broken = pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j,
+                         nlist[0], fparams, info)
+    if broken < 0:
+        info[0], info[1] = TOO_CLOSE, clock[0]
+        return TOO_CLOSE
+    if broken > 0:
+        nlist[1] = 1
+    for i in range(x.size):
+        w = _water(i, clock[0], clock, water_base, water_rate)
+        m_star, fa_x, fa_y, _, a_fric = _block_terms(
+            i, w, x, y, vx[i], vy[i], fx, fy, mass, water_ref, surf, geom, fparams[VISCOSITY]
+        )
+        ax[i] = fa_x / m_star
+        ay[i] = fa_y / m_star
+        afr[i] = a_fric
+    return OK
+
+
+@njit(cache=True)
+def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving,
+            trigger_step, mass, water_base, water_rate, water_ref, surf, geom,
+            bond_i, bond_j, bond_rest, bond_alive, bond_ptr, bond_adj, bond_adj_id,
+            pair_i, pair_j, nlist, x_ref, y_ref, fparams, counters, record_every,
+            rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar, quiescent_skip, info):
+    """Advance the blocks from ``clock[0]`` to ``step_end`` (velocity Verlet, stick/slip).
+
+    One step, ``n -> n+1``:
+
+    1. half kick of moving blocks, ``v' = v + dt/2 a`` (:func:`_kick`: friction never
+       reverses a velocity); rebuild the Verlet list if a block would leave half the skin;
+    2. drift ``x += dt v'``;
+    3. pair forces at the new positions; bonds past their limit break;
+    4. per block, active force with the half-step velocity in the viscous term and the water
+       of step ``n+1``; a static block whose ``|F_a|`` reaches ``F_s + c'`` starts to move
+       (paper eq. "condition"), a moving one gets the second half kick and sticks again when
+       ``|v| < v_d`` while ``|F_a| < F_s + c'``.
+
+    While every block is static and ``quiescent_skip`` is set, the clock jumps to the step
+    before the next trigger (:func:`next_trigger_step`), filling the records it passes with the
+    unchanged state. Returns a status code; on an error ``info`` says where.
+    """
+    dt = fparams[DT]
+    h = 0.5 * dt
+    v_d = fparams[V_THRESHOLD]
+    viscosity = fparams[VISCOSITY]
+    half_skin2 = (0.5 * fparams[SKIN]) ** 2
+    r_list = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE) + fparams[SKIN]
+    n = x.size
+    while clock[0] < step_end:
+        step = clock[0]
+        # a pending list rebuild may change the frozen forces: take one plain step first
+        if quiescent_skip and counters[0] == 0 and not nlist[1]:
+            target = min(
+                next_trigger_step(step, step_end, clock, x, y, fx, fy, mass, water_base,
+                                  water_rate, water_ref, surf, geom, viscosity) - 1,
+                step_end,
+            )
+            if target > step:
+                first = step + 1 + (-(step + 1 - clock[2])) % record_every
+                if first <= target:
+                    energy = potential_energy(x, y, bond_i, bond_j, bond_rest, bond_alive,
+                                              pair_i, pair_j, nlist[0], fparams)
+                    for s in range(first, target + 1, record_every):
+                        _write_record((s - clock[2]) // record_every - 1, s, clock, x, y, vx,
+                                      vy, moving, mass, water_base, water_rate, counters,
+                                      energy, rec_x, rec_y, rec_vx, rec_vy, rec_moving,
+                                      rec_scalar)
+                clock[0] = target
+                continue
+
+        # 1. half kick, and the neighbour list for the positions it leads to
+        max_d2 = 0.0
+        for i in range(n):
+            if moving[i]:
+                vhx[i], vhy[i] = _kick(vx[i], vy[i], ax[i], ay[i], afr[i], h, v_d)
+                dx = x[i] + dt * vhx[i] - x_ref[i]
+                dy = y[i] + dt * vhy[i] - y_ref[i]
+                max_d2 = max(max_d2, dx * dx + dy * dy)
+            else:
+                vhx[i] = 0.0
+                vhy[i] = 0.0
+        if nlist[1] or max_d2 > half_skin2:
+            n_pairs = find_pairs(x, y, r_list, bond_ptr, bond_adj, bond_adj_id, bond_alive,
+                                 pair_i, pair_j)
+            if n_pairs > pair_i.size:
+                info[0], info[1], info[2] = PAIR_OVERFLOW, step, n_pairs
+                return PAIR_OVERFLOW
+            nlist[0] = n_pairs
+            nlist[1] = 0
+            x_ref[:] = x
+            y_ref[:] = y
+            for i in range(n):
+                if moving[i] and (dt * dt * (vhx[i] ** 2 + vhy[i] ** 2) > half_skin2):
+                    info[0], info[1], info[2], info[3] = STEP_TOO_LONG, step, i, -1
+                    return STEP_TOO_LONG
+
+        # 2. drift
+        for i in range(n):
+            if moving[i]:
+                x[i] += dt * vhx[i]
+                y[i] += dt * vhy[i]
+                if not (math.isfinite(x[i]) and math.isfinite(y[i])):
+                    info[0], info[1], info[2], info[3] = NOT_FINITE, step + 1, i, -1
+                    return NOT_FINITE
+
+        # 3. pair forces
+        broken = pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i,
+                             pair_j, nlist[0], fparams, info)
+        if broken < 0:
+            info[0], info[1] = TOO_CLOSE, step + 1
+            return TOO_CLOSE
+        if broken > 0:
+            counters[3] += broken
+            nlist[1] = 1
+
+        # 4. stick/slip and second half kick
+        step += 1
+        clock[0] = step
+        for i in range(n):
+            w = _water(i, step, clock, water_base, water_rate)
+            m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
+                i, w, x, y, vhx[i], vhy[i], fx, fy, mass, water_ref, surf, geom, viscosity
+            )
+            ax[i] = fa_x / m_star
+            ay[i] = fa_y / m_star
+            afr[i] = a_fric
+            loaded = math.hypot(fa_x, fa_y) >= threshold
+            if moving[i]:
+                nvx, nvy = _kick(vhx[i], vhy[i], ax[i], ay[i], a_fric, h, v_d)
+                if not loaded and math.hypot(nvx, nvy) < v_d:
+                    vx[i] = 0.0
+                    vy[i] = 0.0
+                    moving[i] = 0
+                    counters[0] -= 1
+                    counters[2] += 1
+                else:
+                    vx[i] = nvx
+                    vy[i] = nvy
+            elif loaded:
+                moving[i] = 1
+                counters[0] += 1
+                counters[1] += 1
+                if trigger_step[i] < 0:
+                    trigger_step[i] = step
+                vx[i], vy[i] = _kick(0.0, 0.0, ax[i], ay[i], a_fric, h, v_d)
+            if not (math.isfinite(vx[i]) and math.isfinite(vy[i])):
+                info[0], info[1], info[2], info[3] = NOT_FINITE, step, i, -1
+                return NOT_FINITE
+
+        if (step - clock[2]) % record_every == 0:
+            energy = potential_energy(x, y, bond_i, bond_j, bond_rest, bond_alive, pair_i,
+                                      pair_j, nlist[0], fparams)
+            _write_record((step - clock[2]) // record_every - 1, step, clock, x, y, vx, vy,
+                          moving, mass, water_base, water_rate, counters, energy, rec_x,
+                          rec_y, rec_vx, rec_vy, rec_moving, rec_scalar)
+    info[0] = OK
+    return OK

@@ -1,0 +1,365 @@
+"""`BlockModel`: the paper's 2D block model, owning its arrays and running the kernels."""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from . import _kernels as K
+from .dataset import PAPER_UNITS, build_dataset
+from .parameters import CUTOFF_TOLERANCE, Parameters
+from .surface import Surface
+
+#: Blocks closer than this fraction of the spacing mean the integration blew up.
+MIN_DISTANCE_FRACTION = 0.1
+#: Verlet-list skin as a fraction of the spacing.
+SKIN_FRACTION = 0.3
+
+
+class BlockModel:
+    """Blocks on the tangent plane of a slope: gravity, wet friction, 2-1 bonds, stick/slip.
+
+    ``x`` points downslope, ``y`` across. Each block carries its dry mass and absorbed water;
+    the sliding surface (:class:`~landlab_mdslide.md.surface.Surface`) carries friction,
+    cohesion and gravity per zone. Pairs within the cutoff at construction become *bonds*
+    whose rest length is their initial distance, so the initial state is force-free (the
+    paper: "the system is prepared in equilibrium"); contacts made later use rest length
+    ``params.spacing``. See ``docs/model.md`` for every equation.
+
+    Parameters
+    ----------
+    x, y : array_like of float, shape (n,)
+        Block positions in the tangent plane (length).
+    mass : array_like of float, shape (n,)
+        Dry masses ``m_i`` (> 0).
+    params : Parameters
+    vx, vy : array_like of float, optional
+        Initial velocities (default 0). Blocks with a non-zero velocity start as moving.
+    water : array_like of float, optional
+        Initial absorbed water ``w_i`` (mass, >= 0; default 0).
+    seed : int
+        Seed of the rough surface (``numpy.random.default_rng`` through a ``SeedSequence``).
+    quiescent_skip : bool
+        While every block is static, jump to the next trigger instead of stepping.
+    surface : Surface, optional
+        The sliding surface; default a rough plane drawn from ``params`` and ``seed`` that
+        covers the blocks, padded downslope by twice their extent plus ten zones.
+    water_rate : array_like of float, optional
+        Water absorbed per step by each block (default ``params.water_per_step``).
+    water_ref : array_like of float, optional
+        Per-block wetting scale of the friction decay (default ``params.water_ref``).
+    break_force : float
+        Tension (force) above which a bond breaks, beside the geometric cutoff; default
+        ``inf``, the paper's rule (cutoff only).
+
+    Examples
+    --------
+    >>> from landlab_mdslide.md import BlockModel, Parameters
+    >>> model = BlockModel.lattice(10, 4, Parameters(), seed=1)
+    >>> ds = model.run(300, record_every=100)
+    >>> ds.sizes["time"], ds.sizes["block"]
+    (3, 40)
+    >>> bool(ds.trigger_time.notnull().any())  # some blocks start to slide
+    True
+    """
+
+    def __init__(self, x, y, mass, params, *, vx=None, vy=None, water=None, seed=0,
+                 quiescent_skip=True, surface=None, water_rate=None, water_ref=None,
+                 break_force=math.inf):
+        if not isinstance(params, Parameters):
+            raise ValueError(f"params must be a Parameters instance, got {type(params)!r}")
+        x = _block_array("x", x)
+        n = x.size
+        y = _block_array("y", y, n)
+        self.params = params
+        self.seed = int(seed)
+        self.quiescent_skip = bool(quiescent_skip)
+        self.mass = _block_array("mass", mass, n, positive=True)
+        self.x, self.y = x, y
+        self.vx = _block_array("vx", 0.0 if vx is None else vx, n)
+        self.vy = _block_array("vy", 0.0 if vy is None else vy, n)
+        rate = params.water_per_step if water_rate is None else water_rate
+        ref = params.water_ref if water_ref is None else water_ref
+        self._water_base = _block_array("water", 0.0 if water is None else water, n, min_=0)
+        self._water_rate = _block_array("water_rate", rate, n, min_=0.0)
+        self._water_ref = _block_array("water_ref", ref, n, positive=True, allow_inf=True)
+        if not (break_force > 0):
+            raise ValueError(f"break_force must be > 0 (inf: cutoff only), got {break_force!r}")
+        if surface is None:
+            surface = Surface.rough_plane(params, self._surface_bounds(), self._rng(1))
+        elif not isinstance(surface, Surface):
+            raise ValueError(f"surface must be a Surface, got {type(surface)!r}")
+        self.surface = surface
+        self._x0, self._y0 = x.copy(), y.copy()
+        self._fparams = np.zeros(K.N_FPARAMS)
+        self._fparams[[K.DT, K.SPACING, K.STIFFNESS, K.EXPONENT, K.CUTOFF, K.VISCOSITY]] = (
+            params.dt, params.spacing, params.stiffness, params.exponent, params.cutoff,
+            params.viscosity)
+        self._fparams[[K.V_THRESHOLD, K.BREAK_FORCE, K.MIN_DISTANCE, K.SKIN]] = (
+            params.v_threshold, break_force, MIN_DISTANCE_FRACTION * params.spacing,
+            SKIN_FRACTION * params.spacing)
+        self._clock = np.zeros(3, dtype=np.int64)
+        self.moving_flags = (np.hypot(self.vx, self.vy) > 0).astype(np.uint8)
+        self._trigger_step = np.where(self.moving_flags, 0, -1).astype(np.int64)
+        self._counters = np.array([self.moving_flags.sum(), 0, 0, 0], dtype=np.int64)
+        self._make_bonds()
+        self._pairs = (np.empty(4 * n + 16, np.int64), np.empty(4 * n + 16, np.int64))
+        self._nlist = np.zeros(2, dtype=np.int64)
+        self._x_ref, self._y_ref = x.copy(), y.copy()
+        self._rebuild_pairs()
+        self._ax, self._ay, self._afr = np.zeros(n), np.zeros(n), np.zeros(n)
+        self._fx, self._fy = np.zeros(n), np.zeros(n)
+        self._vhx, self._vhy = np.zeros(n), np.zeros(n)
+        self._info = np.zeros(4, dtype=np.int64)
+        status = K.prime(self._clock, x, y, self.vx, self.vy, self._ax, self._ay, self._afr,
+                         self._fx, self._fy, self.mass, self._water_base, self._water_rate,
+                         self._water_ref, surface.layers, surface.geometry, *self._bonds[:4],
+                         *self._pairs, self._nlist, self._fparams, self._info)
+        self._raise_on(status)
+
+    @classmethod
+    def lattice(cls, nx, ny, params, seed=0, quiescent_skip=True, **kwargs):
+        """The paper's regular square lattice: ``nx`` blocks downslope by ``ny`` across.
+
+        Block ``i`` sits at ``(i // ny, i % ny) * spacing``; masses are drawn from a normal
+        law ``(mass_mean, mass_sd)`` truncated to positive values (negative draws are drawn
+        again), from the first child of ``SeedSequence(seed)``; the surface uses the second.
+
+        Examples
+        --------
+        >>> model = BlockModel.lattice(3, 2, Parameters(mass_sd=0.0))
+        >>> model.x.tolist(), model.y.tolist()
+        ([0.0, 0.0, 1.0, 1.0, 2.0, 2.0], [0.0, 1.0, 0.0, 1.0, 0.0, 1.0])
+        >>> model.n_bonds  # 7 axial + 2 x 2 diagonal
+        11
+        """
+        for name, value in (("nx", nx), ("ny", ny)):
+            if int(value) != value or value < 1:
+                raise ValueError(f"{name} must be a positive integer, got {value!r}")
+        nx, ny = int(nx), int(ny)
+        ix, iy = np.divmod(np.arange(nx * ny), ny)
+        rng = np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[0])
+        mass = _truncated_normal(rng, params.mass_mean, params.mass_sd, nx * ny)
+        return cls(ix * params.spacing, iy * params.spacing, mass, params, seed=seed,
+                   quiescent_skip=quiescent_skip, **kwargs)
+
+    # ------------------------------------------------------------------ state
+
+    @property
+    def n_blocks(self) -> int:
+        """Number of blocks."""
+        return self.x.size
+
+    @property
+    def n_bonds(self) -> int:
+        """Number of bonds made at construction."""
+        return self._bonds[0].size
+
+    @property
+    def n_broken(self) -> int:
+        """Bonds broken so far."""
+        return int(self._counters[3])
+
+    @property
+    def step(self) -> int:
+        """Steps done so far."""
+        return int(self._clock[0])
+
+    @property
+    def time(self) -> float:
+        """Model time (``step * dt``)."""
+        return self.step * self.params.dt
+
+    @property
+    def moving(self) -> np.ndarray:
+        """Whether each block is moving (a copy)."""
+        return self.moving_flags.astype(bool)
+
+    @property
+    def water(self) -> np.ndarray:
+        """Absorbed water of each block now (mass)."""
+        return self._water_base + (self.step - self._clock[1]) * self._water_rate
+
+    @property
+    def trigger_time(self) -> np.ndarray:
+        """Model time at which each block first moved; NaN if it never did."""
+        t = self._trigger_step * self.params.dt
+        return np.where(self._trigger_step >= 0, t, np.nan)
+
+    @property
+    def pair_force_vectors(self) -> tuple[np.ndarray, np.ndarray]:
+        """Sum of pair forces on each block at the last step (copies)."""
+        return self._fx.copy(), self._fy.copy()
+
+    def potential_energy(self) -> float:
+        """Total pair energy now (see :func:`landlab_mdslide.md.forces.pair_energy`)."""
+        return float(K.potential_energy(self.x, self.y, *self._bonds[:4], *self._pairs,
+                                        self._nlist[0], self._fparams))
+
+    # -------------------------------------------------------------------- run
+
+    def run(self, n_steps, record_every=1, progress=None):
+        """Advance ``n_steps`` steps and return the record as an :class:`xarray.Dataset`.
+
+        A second call continues where the first stopped. Records are taken every
+        ``record_every`` steps (the first ``record_every`` steps after the start of the call).
+
+        Parameters
+        ----------
+        n_steps : int
+            Steps to run (>= 0).
+        record_every : int
+            Record interval in steps (>= 1).
+        progress : bool, optional
+            Show a tqdm bar; default: only on a terminal and for long runs.
+
+        Returns
+        -------
+        xarray.Dataset
+            dims ``time``, ``block``; see :func:`~landlab_mdslide.md.dataset.build_dataset`.
+
+        Raises
+        ------
+        FloatingPointError
+            Two blocks came closer than a tenth of the spacing, or the state became
+            non-finite: the integration blew up (reduce ``dt`` or ``stiffness``).
+        RuntimeError
+            A block moved more than half the Verlet skin in one step.
+        """
+        for name, value, low in (("n_steps", n_steps, 0), ("record_every", record_every, 1)):
+            if isinstance(value, bool) or int(value) != value or value < low:
+                raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+        n_steps, record_every = int(n_steps), int(record_every)
+        n_rec, n = n_steps // record_every, self.n_blocks
+        records = {
+            "x": np.empty((n_rec, n)), "y": np.empty((n_rec, n)),
+            "vx": np.empty((n_rec, n)), "vy": np.empty((n_rec, n)),
+            "moving": np.empty((n_rec, n), dtype=np.uint8),
+            "scalars": np.empty((n_rec, K.N_SCALARS)),
+        }
+        start = self.step
+        self._clock[2] = start
+        end = start + n_steps
+        if progress is None:
+            progress = sys.stderr.isatty() and n_steps * n > 10**8
+        chunk = n_steps if not progress else max(record_every, n_steps // 100)
+        with tqdm(total=n_steps, disable=not progress, desc="block model",
+                  unit="step") as bar:
+            while self.step < end:
+                target = min(end, self.step + chunk)
+                before = self.step
+                status = K.advance(
+                    target, self._clock, self.x, self.y, self.vx, self.vy, self._ax,
+                    self._ay, self._afr, self._fx, self._fy, self._vhx, self._vhy,
+                    self.moving_flags, self._trigger_step, self.mass, self._water_base,
+                    self._water_rate, self._water_ref, self.surface.layers,
+                    self.surface.geometry, *self._bonds, *self._pairs, self._nlist,
+                    self._x_ref, self._y_ref, self._fparams, self._counters, record_every,
+                    records["x"], records["y"], records["vx"], records["vy"],
+                    records["moving"], records["scalars"], self.quiescent_skip, self._info)
+                if status == K.PAIR_OVERFLOW:
+                    self._grow_pairs(int(self._info[2]))
+                else:
+                    self._raise_on(status)
+                bar.update(self.step - before)
+        steps = start + record_every * np.arange(1, n_rec + 1)
+        return build_dataset(self, records, steps, units=PAPER_UNITS)
+
+    # -------------------------------------------------------------- internals
+
+    def _rng(self, child):
+        return np.random.default_rng(np.random.SeedSequence(self.seed).spawn(2)[child])
+
+    def _surface_bounds(self):
+        extent = max(self.x.max() - self.x.min(), self.params.spacing)
+        pad = 2.0 * extent + 10.0 * self.params.zone_size
+        return (self.x.min(), self.x.max() + pad, self.y.min(), self.y.max())
+
+    def _make_bonds(self):
+        n = self.n_blocks
+        no_bonds = (np.zeros(n + 1, np.int64), np.empty(0, np.int64), np.empty(0, np.int64),
+                    np.empty(0, np.uint8))
+        r_bond = self.params.cutoff * (1.0 + CUTOFF_TOLERANCE)
+        capacity = 8 * n + 16
+        while True:
+            bi, bj = np.empty(capacity, np.int64), np.empty(capacity, np.int64)
+            count = K.find_pairs(self.x, self.y, r_bond, *no_bonds, bi, bj)
+            if count <= capacity:
+                break
+            capacity = count
+        bi, bj = np.minimum(bi[:count], bj[:count]), np.maximum(bi[:count], bj[:count])
+        order = np.lexsort((bj, bi))
+        bi, bj = bi[order], bj[order]
+        rest = np.hypot(self.x[bi] - self.x[bj], self.y[bi] - self.y[bj])
+        ends = np.concatenate([bi, bj])
+        by_end = np.argsort(ends, kind="stable")
+        adj = np.concatenate([bj, bi])[by_end]
+        adj_id = np.concatenate([np.arange(count), np.arange(count)])[by_end]
+        ptr = np.searchsorted(ends[by_end], np.arange(n + 1)).astype(np.int64)
+        # kernels take (bond_i, bond_j, bond_rest, bond_alive, bond_ptr, bond_adj, bond_adj_id)
+        self._bonds = (bi, bj, rest, np.ones(count, np.uint8), ptr, adj, adj_id)
+
+    def _rebuild_pairs(self):
+        r_list = self.params.cutoff * (1.0 + CUTOFF_TOLERANCE) + self._fparams[K.SKIN]
+        ptr, adj, adj_id, alive = *self._bonds[4:7], self._bonds[3]
+        while (count := K.find_pairs(self.x, self.y, r_list, ptr, adj, adj_id, alive,
+                                     *self._pairs)) > self._pairs[0].size:
+            self._grow_pairs(count, rebuild=False)
+        self._nlist[:] = (count, 0)
+        self._x_ref[:] = self.x
+        self._y_ref[:] = self.y
+
+    def _grow_pairs(self, needed, rebuild=True):
+        size = max(int(1.5 * needed) + 16, 2 * self._pairs[0].size)
+        self._pairs = (np.empty(size, np.int64), np.empty(size, np.int64))
+        self._nlist[1] = 1
+        if rebuild:
+            self._rebuild_pairs()
+
+    def _raise_on(self, status):
+        if status == K.OK:
+            return
+        step, i, j = (int(v) for v in self._info[1:])
+        t = step * self.params.dt
+        if status == K.TOO_CLOSE:
+            raise FloatingPointError(
+                f"blocks {i} and {j} came closer than {MIN_DISTANCE_FRACTION} x spacing at "
+                f"step {step} (t = {t:g}): the integration blew up; reduce dt or stiffness")
+        if status == K.NOT_FINITE:
+            raise FloatingPointError(
+                f"block {i} has a non-finite position or velocity at step {step} (t = {t:g});"
+                " reduce dt or stiffness")
+        if status == K.STEP_TOO_LONG:
+            raise RuntimeError(
+                f"block {i} moved more than half the neighbour-list skin in one step at step "
+                f"{step} (t = {t:g}); reduce dt")
+        raise RuntimeError(f"block-model kernel returned unknown status {status}")
+
+
+def _block_array(name, values, n=None, *, positive=False, min_=None, allow_inf=False):
+    arr = np.array(np.broadcast_to(np.asarray(values, dtype=np.float64),
+                                   (n,) if n is not None else np.shape(values)), dtype=np.float64)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D array, got shape {arr.shape}")
+    if n is not None and arr.size != n:
+        raise ValueError(f"{name} must have {n} values, got {arr.size}")
+    bad = ~np.isfinite(arr) if not allow_inf else np.isnan(arr)
+    if positive:
+        bad |= ~(arr > 0)
+    if min_ is not None:
+        bad |= arr < min_
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        rule = "> 0" if positive else (f">= {min_}" if min_ is not None else "finite")
+        raise ValueError(f"{name}[{k}] = {arr[k]!r} is invalid: values must be {rule}")
+    return arr
+
+
+def _truncated_normal(rng, mean, sd, n):
+    values = rng.normal(mean, sd, n)
+    while (bad := values <= 0).any():
+        values[bad] = rng.normal(mean, sd, int(bad.sum()))
+    return values

@@ -1,0 +1,150 @@
+"""Model quantities of the block model, validated once, frozen afterwards."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, fields
+
+#: Relative tolerance that makes the pair cutoff inclusive: a lattice diagonal at
+#: exactly ``sqrt(2) * spacing`` counts as inside a ``sqrt(2) * spacing`` cutoff.
+CUTOFF_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class Parameters:
+    """Every quantity of the 2D block model (paper units unless told otherwise).
+
+    The defaults are the package's ``paper`` preset: a 30 degree slope, unit lattice spacing,
+    ``dt = 0.01`` (the paper's step) and rain that wets the blocks uniformly, tuned so that the
+    first blocks trigger between step 80 and step 180 (the paper's range) while only a subset of
+    the rough surface ever fails. ``docs/model.md`` gives the reasons for each value.
+
+    Parameters
+    ----------
+    slope_deg : float
+        Slope angle alpha of the sliding plane, degrees, in [0, 90).
+    g : float
+        Gravitational acceleration (length / time**2).
+    dt : float
+        Integration step (time). The paper uses 0.01.
+    spacing : float
+        Lattice spacing R: distance between neighbouring blocks at rest, and rest length of
+        contacts made during the run (length).
+    mass_mean, mass_sd : float
+        Mean and standard deviation of the blocks' dry mass ``m_i`` (mass). Masses are drawn
+        from a normal law truncated to positive values.
+    water_per_step : float
+        Water ``Delta w`` absorbed by every block per step (mass per step); ``w_i(t)``, paper
+        eq. 2, grows by this much each step and adds to the block's gravitating mass.
+    w0 : float
+        Rate of the friction decay with wetting (1 / time), paper eq. 3 and 4.
+    mu_s, mu_slow : float
+        Mean static friction coefficient of the dry (``t = 0``) and of the fully wet
+        (``t -> inf``) surface; ``mu_slow <= mu_s``.
+    mu_d, mu_dlow : float
+        The same for dynamic friction; ``mu_dlow <= mu_d``.
+    friction_sd : float
+        Standard deviation of each friction coefficient between zones of the rough surface.
+    cohesion_mean, cohesion_sd : float
+        Mean and standard deviation of the cohesion force ``c'`` per block (force), drawn per
+        zone and truncated at zero.
+    zone_size : float
+        Side of the square zones of the rough surface (length); each zone draws its own
+        friction coefficients and cohesion, fixed in space.
+    stiffness : float
+        Pair-force scale ``k`` of the 2-1 law (force): ``F = k[(R/r)^(2b) - (R/r)^b]``.
+    exponent : float
+        Exponent ``b`` of the pair law (``b = 1`` is the paper's 2-1 law).
+    cutoff : float
+        Interaction range ``r_c`` (length), inclusive, ``>= spacing``; a bond stretched past it
+        (scaled by its rest length) breaks. Default ``sqrt(2)``: the 8 lattice neighbours.
+    viscosity : float
+        Viscous drag coefficient ``mu`` (force / velocity): the paper's 0.05, 0.01 or 0.
+    v_threshold : float
+        Speed ``v_d`` below which a block may stick again (length / time).
+    """
+
+    slope_deg: float = 30.0
+    g: float = 9.81
+    dt: float = 0.01
+    spacing: float = 1.0
+    mass_mean: float = 1.0
+    mass_sd: float = 0.1
+    water_per_step: float = 0.001
+    w0: float = 3.0
+    mu_s: float = 0.8
+    mu_slow: float = 0.55
+    mu_d: float = 0.7
+    mu_dlow: float = 0.56
+    friction_sd: float = 0.02
+    cohesion_mean: float = 0.1
+    cohesion_sd: float = 0.05
+    zone_size: float = 3.0
+    stiffness: float = 30.0
+    exponent: float = 1.0
+    cutoff: float = math.sqrt(2.0)
+    viscosity: float = 0.01
+    v_threshold: float = 0.001
+
+    def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"Parameters.{f.name} must be a real number, got {value!r}")
+            if not math.isfinite(value):
+                raise ValueError(f"Parameters.{f.name} must be finite, got {value!r}")
+            object.__setattr__(self, f.name, float(value))
+        _check(self)
+
+    @property
+    def slope_rad(self) -> float:
+        """Slope angle alpha in radians."""
+        return math.radians(self.slope_deg)
+
+    @property
+    def water_ref(self) -> float:
+        """Absorbed water at which friction has decayed by ``1/e`` (mass).
+
+        The friction decay of paper eq. 3 runs on a clock ``exp(-w0 t)``; the model runs it on
+        each block's own wetting, ``exp(-w_i / water_ref)``, which is the paper's clock exactly
+        under its uniform rain (``w_i = water_per_step * t / dt``) and does not weaken a dry
+        slope. ``inf`` (no decay) when ``w0 = 0`` or when no water falls.
+        """
+        if self.w0 == 0.0 or self.water_per_step == 0.0:
+            return math.inf
+        return self.water_per_step / (self.dt * self.w0)
+
+    def replace(self, **changes) -> Parameters:
+        """A copy with ``changes`` applied (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_attrs(self) -> dict[str, float]:
+        """Every parameter as a flat ``dict`` for ``xarray`` / netCDF attributes."""
+        return dataclasses.asdict(self)
+
+
+def _check(p: Parameters) -> None:
+    def require(ok: bool, name: str, rule: str) -> None:
+        if not ok:
+            raise ValueError(f"Parameters.{name} = {getattr(p, name)!r} is invalid: {rule}")
+
+    require(0.0 <= p.slope_deg < 90.0, "slope_deg", "the slope must lie in [0, 90) degrees")
+    require(p.g >= 0.0, "g", "gravity must be >= 0")
+    require(p.dt > 0.0, "dt", "the time step must be > 0")
+    require(p.spacing > 0.0, "spacing", "the lattice spacing must be > 0")
+    require(p.mass_mean > 0.0, "mass_mean", "the mean block mass must be > 0")
+    for name in ("mass_sd", "friction_sd", "cohesion_sd"):
+        require(getattr(p, name) >= 0.0, name, "a standard deviation must be >= 0")
+    for name in ("water_per_step", "w0", "cohesion_mean", "stiffness", "viscosity",
+                 "v_threshold", "mu_s", "mu_slow", "mu_d", "mu_dlow"):
+        require(getattr(p, name) >= 0.0, name, "must be >= 0")
+    require(p.mu_slow <= p.mu_s, "mu_slow", f"wet static friction must be <= mu_s = {p.mu_s}")
+    require(p.mu_dlow <= p.mu_d, "mu_dlow", f"wet dynamic friction must be <= mu_d = {p.mu_d}")
+    require(p.zone_size > 0.0, "zone_size", "the zone size must be > 0")
+    require(p.exponent > 0.0, "exponent", "the pair-law exponent b must be > 0")
+    require(p.cutoff >= p.spacing, "cutoff", f"the cutoff must be >= spacing = {p.spacing}")
+
+
+#: The paper preset (the defaults), under a name.
+PAPER = Parameters()
