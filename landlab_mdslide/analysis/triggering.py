@@ -46,11 +46,10 @@ def analytic_trigger_time(mass, params, cohesion=None, mu_s=None, mu_slow=None):
     Examples
     --------
     >>> from landlab_mdslide.md import Parameters
-    >>> p = Parameters(mass_sd=0.0, cohesion_sd=0.0, friction_sd=0.0)
-    >>> t = analytic_trigger_time([1.0, 1.2], p)
-    >>> bool(0.8 < t[0] < 1.8 and t[1] < t[0])  # heavier blocks overcome cohesion sooner
-    True
-    >>> float(analytic_trigger_time(1.0, p.replace(mu_slow=0.7, mu_dlow=0.6))[0])
+    >>> p = Parameters(mu_slow=0.55, mu_dlow=0.56)  # wet friction below tan(30 deg)
+    >>> analytic_trigger_time([1.0, 1.2], p).round(4)  # heavier blocks overcome c' sooner
+    array([1.2197, 1.2   ])
+    >>> float(analytic_trigger_time(1.0, p.replace(mu_slow=0.6)))  # 0.6 > tan(30 deg)
     inf
     """
     if not isinstance(params, Parameters):

@@ -73,25 +73,22 @@ def _block_terms(i, water, x, y, vx, vy, fx, fy, mass, water_ref, surf, geom, vi
 def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
     """Half kick ``v += h a`` with dynamic friction that never reverses the velocity.
 
-    A block faster than ``v_threshold`` feels friction against its velocity at the start of
-    the kick; the friction removes at most the velocity component along that direction. A
-    slower moving block feels friction against the other forces, capped at their size.
+    A block at least as fast as ``v_threshold`` gets the other forces first, ``v' = v + h a``,
+    then friction against ``v'`` that removes at most ``|v'|`` (the velocity is scaled by a
+    factor in [0, 1], so no component changes sign through friction). A slower moving block
+    feels friction against the other forces, capped at their size (DESIGN: "when |v| < v_d
+    but the block is moving, friction opposes F_a").
     """
-    speed = math.hypot(vx, vy)
-    if speed > 0.0 and speed >= v_threshold:
-        ex = vx / speed
-        ey = vy / speed
-        nvx = vx + h * ax
-        nvy = vy + h * ay
-        along = nvx * ex + nvy * ey
-        dv = h * a_friction
-        if along > dv:
-            nvx -= dv * ex
-            nvy -= dv * ey
-        elif along > 0.0:
-            nvx -= along * ex
-            nvy -= along * ey
-        return nvx, nvy
+    if vx != 0.0 or vy != 0.0:
+        if math.hypot(vx, vy) >= v_threshold:
+            nvx = vx + h * ax
+            nvy = vy + h * ay
+            speed = math.hypot(nvx, nvy)
+            dv = h * a_friction
+            if speed <= dv:
+                return 0.0, 0.0
+            scale = 1.0 - dv / speed
+            return nvx * scale, nvy * scale
     a = math.hypot(ax, ay)
     if a == 0.0:
         return vx, vy
@@ -157,8 +154,9 @@ def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pai
 
     Intact bonds use their own rest length (the initial distance of the pair, so the initial
     state is force-free) and break when stretched past ``rest * cutoff / spacing`` or, when
-    ``break_force`` is finite, when their tension exceeds it. Other pairs interact at rest
-    length ``spacing`` within the inclusive ``cutoff``. Returns the number of bonds broken in
+    ``break_force`` is finite, when their tension exceeds it; a broken bond is an ordinary
+    pair from that step on. Other pairs interact at rest length ``spacing`` within the
+    inclusive ``cutoff``. Returns the number of bonds broken in
     this call, or -1 when two blocks came closer than ``min_distance`` (``info`` names them).
     """
     fx[:] = 0.0
@@ -183,7 +181,11 @@ def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pai
         if r > rest * stretch_max or -f > break_force:
             bond_alive[m] = 0
             broken += 1
-            continue
+            # from now on an ordinary contact, which the neighbour list only learns at its
+            # next rebuild: apply the contact law here for this step
+            if r > r_cut:
+                continue
+            f = pair_force(r, spacing, k, b)
         f /= r
         fx[i] += f * dx
         fy[i] += f * dy

@@ -72,6 +72,7 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
                  {"units": "1", "long_name": "step number"}),
         "block": ("block", np.arange(model.n_blocks), {"long_name": "block index"}),
     }
+    span = f"steps {steps[0]}..{steps[-1]}" if len(steps) else "no records"
     attrs = {
         **p.to_attrs(),
         "seed": model.seed,
@@ -80,7 +81,6 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
         "unit_system": ", ".join(f"{k}: {v}" for k, v in units.items()),
         "landlab_mdslide_version": __version__,
         # no wall-clock time: the same seed and calls must give an identical Dataset
-        "history": (f"landlab_mdslide {__version__} BlockModel.run: steps {int(steps[0]) if len(steps) else 0}"
-                    f"..{int(steps[-1]) if len(steps) else 0}"),
+        "history": f"landlab_mdslide {__version__} BlockModel.run: {span}",
     }
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)

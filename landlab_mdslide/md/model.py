@@ -58,12 +58,14 @@ class BlockModel:
     Examples
     --------
     >>> from landlab_mdslide.md import BlockModel, Parameters
-    >>> model = BlockModel.lattice(10, 4, Parameters(), seed=1)
-    >>> ds = model.run(300, record_every=100)
+    >>> model = BlockModel.lattice(20, 10, Parameters(), seed=0)
+    >>> model.n_blocks, float(abs(model.pair_force_vectors[0]).max())  # force-free start
+    (200, 0.0)
+    >>> ds = model.run(400, record_every=100)
     >>> ds.sizes["time"], ds.sizes["block"]
-    (3, 40)
-    >>> bool(ds.trigger_time.notnull().any())  # some blocks start to slide
-    True
+    (4, 200)
+    >>> float(ds.trigger_time.min()), int(ds.n_moving[-1])  # a few blocks slide
+    (2.67, 9)
     """
 
     def __init__(self, x, y, mass, params, *, vx=None, vy=None, water=None, seed=0,
@@ -340,13 +342,16 @@ class BlockModel:
 
 
 def _block_array(name, values, n=None, *, positive=False, min_=None, allow_inf=False):
-    arr = np.array(np.broadcast_to(np.asarray(values, dtype=np.float64),
-                                   (n,) if n is not None else np.shape(values)), dtype=np.float64)
+    """A float64 copy of per-block ``values`` (a scalar is broadcast to ``n`` blocks)."""
+    arr = np.asarray(values, dtype=np.float64)
+    if arr.ndim == 0 and n is not None:
+        arr = np.full(n, arr)
+    arr = np.array(arr, dtype=np.float64)
     if arr.ndim != 1 or arr.size == 0:
         raise ValueError(f"{name} must be a non-empty 1-D array, got shape {arr.shape}")
     if n is not None and arr.size != n:
         raise ValueError(f"{name} must have {n} values, got {arr.size}")
-    bad = ~np.isfinite(arr) if not allow_inf else np.isnan(arr)
+    bad = np.isnan(arr) if allow_inf else ~np.isfinite(arr)
     if positive:
         bad |= ~(arr > 0)
     if min_ is not None:

@@ -1,0 +1,109 @@
+import numpy as np
+import pytest
+import xarray as xr
+
+from landlab_mdslide.md import BlockModel, Parameters
+
+
+def test_same_seed_gives_identical_dataset():
+    a = BlockModel.lattice(20, 8, Parameters(), seed=11).run(600, record_every=3)
+    b = BlockModel.lattice(20, 8, Parameters(), seed=11).run(600, record_every=3)
+    xr.testing.assert_identical(a, b)
+    for name in a.data_vars:
+        assert a[name].values.tobytes() == b[name].values.tobytes()
+    assert a.attrs["seed"] == 11
+
+
+def test_other_seed_gives_other_masses_and_surface():
+    a = BlockModel.lattice(10, 5, Parameters(), seed=1)
+    b = BlockModel.lattice(10, 5, Parameters(), seed=2)
+    assert not np.array_equal(a.mass, b.mass)
+    assert not np.array_equal(a.surface.layers, b.surface.layers)
+    assert (a.mass > 0).all()
+
+
+def test_a_second_run_continues_the_first():
+    whole = BlockModel.lattice(16, 6, Parameters(), seed=3)
+    ds_whole = whole.run(500, record_every=5)
+    split = BlockModel.lattice(16, 6, Parameters(), seed=3)
+    first, second = split.run(230, record_every=5), split.run(270, record_every=5)
+    joined = xr.concat([first, second], "time", data_vars="minimal", coords="minimal",
+                       compat="override")
+    for name in ("x", "y", "vx", "vy", "moving", "kinetic_energy", "n_moving"):
+        assert np.array_equal(joined[name].values, ds_whole[name].values)
+    assert np.array_equal(split.trigger_time, whole.trigger_time, equal_nan=True)
+
+
+def test_dataset_describes_itself_and_roundtrips_netcdf(tmp_path):
+    ds = BlockModel.lattice(8, 4, Parameters(), seed=0).run(200, record_every=50)
+    assert ds.sizes == {"time": 4, "block": 32}
+    for name, var in {**ds.data_vars, "time": ds.time}.items():
+        assert "units" in var.attrs and "long_name" in var.attrs, name
+    assert ds.time.values[0] == pytest.approx(0.5)
+    assert ds.attrs["viscosity"] == Parameters().viscosity and "history" in ds.attrs
+    path = tmp_path / "run.nc"
+    ds.to_netcdf(path)
+    with xr.open_dataset(path) as back:
+        xr.testing.assert_identical(back.load(), ds)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        (dict(mass=[1.0, -1.0]), r"mass\[1\]"),
+        (dict(mass=[1.0, np.nan]), r"mass\[1\]"),
+        (dict(x=[0.0, np.inf]), r"x\[1\]"),
+        (dict(y=[0.0]), "y must have 2 values"),
+        (dict(water=[0.0, -0.1]), r"water\[1\]"),
+        (dict(vx=[0.0, np.nan]), r"vx\[1\]"),
+        (dict(params="paper"), "params must be a Parameters"),
+        (dict(break_force=0.0), "break_force"),
+    ],
+)
+def test_bad_block_input_is_rejected(kwargs, match):
+    args = dict(x=[0.0, 1.0], y=[0.0, 0.0], mass=[1.0, 1.0], params=Parameters())
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        BlockModel(args.pop("x"), args.pop("y"), args.pop("mass"), args.pop("params"),
+                   **args)
+
+
+@pytest.mark.parametrize(("nx", "ny"), [(0, 3), (3, 1.5), (-2, 2)])
+def test_bad_lattice_size_is_rejected(nx, ny):
+    with pytest.raises(ValueError, match="nx|ny"):
+        BlockModel.lattice(nx, ny, Parameters())
+
+
+@pytest.mark.parametrize(("n_steps", "record_every"), [(-1, 1), (10, 0), (2.5, 1), (10, True)])
+def test_bad_run_arguments_are_rejected(n_steps, record_every):
+    model = BlockModel.lattice(3, 3, Parameters())
+    with pytest.raises(ValueError, match="n_steps|record_every"):
+        model.run(n_steps, record_every)
+    assert model.step == 0
+
+
+def test_blow_up_names_the_blocks_and_the_step(free_params):
+    p = free_params.replace(stiffness=1e-3)
+    model = BlockModel([0.0, 1.2], [0.0, 0.0], [1.0, 1.0], p, vx=[10.0, -10.0])
+    with pytest.raises(FloatingPointError, match=r"blocks 0 and 1 .* step 6"):
+        model.run(100)
+
+
+def test_too_fast_a_block_is_reported(free_params):
+    model = BlockModel([0.0], [0.0], [1.0], free_params, vx=[100.0])
+    with pytest.raises(RuntimeError, match="block 0 moved more than half"):
+        model.run(10)
+
+
+def test_pair_list_grows_when_blocks_crowd(free_params, rng):
+    # a dense random cloud: more unbonded contacts than the initial list holds
+    n = 300
+    x = rng.uniform(0, 40, n)
+    y = rng.uniform(0, 1.0, n)
+    x.sort()
+    x = np.arange(n) * 0.35 + 0.0 * x
+    y = (np.arange(n) % 3) * 0.4
+    vx = np.where(np.arange(n) < n // 2, 0.5, -0.5)
+    model = BlockModel(x, y, np.ones(n), free_params.replace(stiffness=0.2), vx=vx)
+    model.run(50)
+    assert model._nlist[0] <= model._pairs[0].size

@@ -1,0 +1,57 @@
+import math
+
+import pytest
+
+from landlab_mdslide.md import PAPER, Parameters
+
+INVALID = [
+    ("mass_mean", -1.0), ("mass_mean", 0.0), ("mass_sd", -0.1), ("friction_sd", -0.01),
+    ("cohesion_sd", -1.0), ("cohesion_mean", -0.1), ("dt", 0.0), ("dt", -0.01),
+    ("slope_deg", 90.0), ("slope_deg", -1.0), ("slope_deg", 120.0), ("spacing", 0.0),
+    ("cutoff", 0.5), ("zone_size", 0.0), ("exponent", 0.0), ("stiffness", -1.0),
+    ("viscosity", -0.01), ("v_threshold", -1e-3), ("water_per_step", -1e-4), ("w0", -1.0),
+    ("g", -9.81), ("mu_s", -0.1), ("dt", math.nan), ("g", math.inf), ("stiffness", "stiff"),
+]
+
+
+@pytest.mark.parametrize(("name", "value"), INVALID)
+def test_invalid_value_names_the_field(name, value):
+    with pytest.raises(ValueError, match=rf"Parameters\.{name}\b"):
+        Parameters(**{name: value})
+
+
+def test_wet_friction_above_dry_is_rejected():
+    with pytest.raises(ValueError, match=r"Parameters\.mu_slow"):
+        Parameters(mu_s=0.5, mu_slow=0.6)
+    with pytest.raises(ValueError, match=r"Parameters\.mu_dlow"):
+        Parameters(mu_d=0.5, mu_dlow=0.6)
+
+
+def test_defaults_are_the_paper_preset_and_frozen():
+    assert Parameters() == PAPER
+    assert PAPER.dt == 0.01 and PAPER.spacing == 1.0
+    assert PAPER.cutoff == pytest.approx(math.sqrt(2.0))
+    with pytest.raises(AttributeError):
+        PAPER.dt = 0.1
+
+
+def test_replace_validates_and_attrs_are_flat_floats():
+    assert PAPER.replace(viscosity=0.05).viscosity == 0.05
+    with pytest.raises(ValueError, match="viscosity"):
+        PAPER.replace(viscosity=-1)
+    attrs = PAPER.to_attrs()
+    assert set(attrs) == {
+        "slope_deg", "g", "dt", "spacing", "mass_mean", "mass_sd", "water_per_step", "w0",
+        "mu_s", "mu_slow", "mu_d", "mu_dlow", "friction_sd", "cohesion_mean", "cohesion_sd",
+        "zone_size", "stiffness", "exponent", "cutoff", "viscosity", "v_threshold",
+    }
+    assert all(isinstance(v, float) for v in attrs.values())
+
+
+def test_water_ref_reproduces_the_paper_clock():
+    # exp(-w / w_ref) with w = water_per_step * t / dt equals exp(-w0 t)
+    p = Parameters(water_per_step=0.002, dt=0.01, w0=1.5)
+    t = 0.73
+    assert (p.water_per_step * t / p.dt) / p.water_ref == pytest.approx(p.w0 * t)
+    assert Parameters(water_per_step=0.0).water_ref == math.inf
+    assert Parameters(w0=0.0).water_ref == math.inf
