@@ -107,3 +107,31 @@ def test_pair_list_grows_when_blocks_crowd(free_params, rng):
     model = BlockModel(x, y, np.ones(n), free_params.replace(stiffness=0.2), vx=vx)
     model.run(50)
     assert model._nlist[0] <= model._pairs[0].size
+
+
+def test_state_roundtrip_through_netcdf_continues_bit_for_bit(tmp_path):
+    whole = BlockModel.lattice(20, 8, Parameters(), seed=5)
+    ref = whole.run(900, record_every=5)
+    part = BlockModel.lattice(20, 8, Parameters(), seed=5)
+    part.run(400, record_every=400)
+    path = tmp_path / "state.nc"
+    part.state().to_netcdf(path)
+    with xr.open_dataset(path) as saved:
+        resumed = BlockModel.from_state(saved.load())
+    rest = resumed.run(500, record_every=5)
+    tail = ref.isel(time=slice(ref.sizes["time"] - rest.sizes["time"], None))
+    for name in ("x", "y", "vx", "vy", "moving", "kinetic_energy", "n_broken"):
+        assert rest[name].values.tobytes() == tail[name].values.tobytes(), name
+    assert np.array_equal(resumed.trigger_time, whole.trigger_time, equal_nan=True)
+
+
+def test_set_water_rate_changes_the_wetting_from_now_on():
+    model = BlockModel.lattice(3, 3, Parameters(), seed=0)
+    model.run(100, record_every=100)
+    before = model.water.copy()
+    model.set_water_rate(0.0)
+    model.run(100, record_every=100)
+    assert np.array_equal(model.water, before)
+    model.set_water_rate(0.01)
+    model.run(10, record_every=10)
+    assert np.allclose(model.water, before + 0.1)

@@ -8,8 +8,11 @@ Layout of the small bookkeeping arrays (all int64 unless noted):
 ``clock``     ``[step, water_step_base, run_start]``
 ``counters``  ``[n_moving, n_started, n_stopped, n_broken]`` (started/stopped since last record)
 ``nlist``     ``[n_pairs, rebuild_requested]``
-``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, viscosity, v_threshold,
-              break_force, min_distance, skin]``
+``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, v_threshold, break_force,
+              min_distance, skin]``
+``blocks``    float64, shape (6, n): per block ``mass`` (dry), ``water_base`` (water at step
+              ``water_step_base``), ``water_rate`` (per step), ``water_ref`` (wetting scale),
+              ``area`` (multiplies the surface's cohesion) and ``drag`` (viscous coefficient)
 ``info``      ``[status, step, block_i, block_j]`` filled when a run stops on an error
 """
 
@@ -26,9 +29,11 @@ from .parameters import CUTOFF_TOLERANCE
 OK, PAIR_OVERFLOW, TOO_CLOSE, NOT_FINITE, STEP_TOO_LONG = 0, 1, 2, 3, 4
 
 # fparams slots
-DT, SPACING, STIFFNESS, EXPONENT, CUTOFF, VISCOSITY, V_THRESHOLD = 0, 1, 2, 3, 4, 5, 6
-BREAK_FORCE, MIN_DISTANCE, SKIN = 7, 8, 9
-N_FPARAMS = 10
+DT, SPACING, STIFFNESS, EXPONENT, CUTOFF, V_THRESHOLD, BREAK_FORCE, MIN_DISTANCE, SKIN = range(9)
+N_FPARAMS = 9
+# rows of the per-block property array
+MASS, WATER_BASE, WATER_RATE, WATER_REF, AREA, DRAG = range(6)
+N_BLOCK_PROPS = 6
 
 # columns of the per-record scalars
 KE, PE, N_MOVING, N_STARTED, N_STOPPED, N_BROKEN, X_COM, Y_COM = range(8)
@@ -45,27 +50,30 @@ def _zone(x, y, geom, nsx, nsy):
 
 
 @njit(cache=True)
-def _water(i, step, clock, water_base, water_rate):
-    return water_base[i] + (step - clock[1]) * water_rate[i]
+def _water(i, step, clock, blocks):
+    return blocks[WATER_BASE, i] + (step - clock[1]) * blocks[WATER_RATE, i]
 
 
 @njit(cache=True)
-def _block_terms(i, water, x, y, vx, vy, fx, fy, mass, water_ref, surf, geom, viscosity):
+def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
     """Active force, static threshold and dynamic-friction deceleration of block ``i``.
 
     Paper eq. "condition": ``F_a = F_g + sum_j F_ij - mu v`` with ``F_g = m* g_t`` (eq. 1,
     ``m* = m + w``); threshold ``F_s + c' = m* g cos(alpha) mu_s,eff + c'`` (eq. 3 corrected);
     dynamic friction deceleration ``g cos(alpha) mu_d,eff`` (eq. 4 corrected: the paper drops
-    ``g``; its direction is applied by :func:`_kick`).
+    ``g``; its direction is applied by :func:`_kick`). The zone's cohesion is scaled by the
+    block's ``area`` (1 in paper mode, where cohesion is a force per block).
     """
     ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
-    m_star = mass[i] + water
-    mu_s = wet_friction(surf[0, ix, iy], surf[1, ix, iy], water, water_ref[i])
-    mu_d = wet_friction(surf[2, ix, iy], surf[3, ix, iy], water, water_ref[i])
+    m_star = blocks[MASS, i] + water
+    water_ref = blocks[WATER_REF, i]
+    mu_s = wet_friction(surf[0, ix, iy], surf[1, ix, iy], water, water_ref)
+    mu_d = wet_friction(surf[2, ix, iy], surf[3, ix, iy], water, water_ref)
     g_normal = surf[7, ix, iy]
-    fa_x = m_star * surf[5, ix, iy] + fx[i] - viscosity * vx
-    fa_y = m_star * surf[6, ix, iy] + fy[i] - viscosity * vy
-    threshold = m_star * g_normal * mu_s + surf[4, ix, iy]
+    drag = blocks[DRAG, i]
+    fa_x = m_star * surf[5, ix, iy] + fx[i] - drag * vx
+    fa_y = m_star * surf[6, ix, iy] + fy[i] - drag * vy
+    threshold = m_star * g_normal * mu_s + surf[4, ix, iy] * blocks[AREA, i]
     return m_star, fa_x, fa_y, threshold, g_normal * mu_d
 
 
@@ -231,14 +239,14 @@ def potential_energy(x, y, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j
 
 
 @njit(cache=True)
-def _write_record(row, step, clock, x, y, vx, vy, moving, mass, water_base, water_rate,
-                  counters, energy, rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar):
+def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, rec_x,
+                  rec_y, rec_vx, rec_vy, rec_moving, rec_scalar):
     kinetic = 0.0
     mx = 0.0
     my = 0.0
     m_total = 0.0
     for i in range(x.size):
-        m_star = mass[i] + _water(i, step, clock, water_base, water_rate)
+        m_star = blocks[MASS, i] + _water(i, step, clock, blocks)
         kinetic += 0.5 * m_star * (vx[i] * vx[i] + vy[i] * vy[i])
         mx += m_star * x[i]
         my += m_star * y[i]
@@ -261,8 +269,7 @@ def _write_record(row, step, clock, x, y, vx, vy, moving, mass, water_base, wate
 
 
 @njit(cache=True)
-def next_trigger_step(step, step_end, clock, x, y, fx, fy, mass, water_base, water_rate,
-                      water_ref, surf, geom, viscosity):
+def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
     """First step in ``(step, step_end]`` at which a static block would start to move.
 
     Used while every block is static: positions and pair forces are then frozen, so a block's
@@ -275,20 +282,21 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, mass, water_base, wat
     best = step_end + 1
     for i in range(x.size):
         ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
-        rate = water_rate[i]
+        rate = blocks[WATER_RATE, i]
+        cohesion = surf[4, ix, iy] * blocks[AREA, i]
         g_t = math.hypot(surf[5, ix, iy], surf[6, ix, iy])
         g_n = surf[7, ix, iy]
         mu_dry, mu_wet = surf[0, ix, iy], surf[1, ix, iy]
         p_mag = math.hypot(fx[i], fy[i])
         lipschitz = rate * (
-            g_t + g_n * (mu_dry + (mu_dry - mu_wet) * (mass[i] / water_ref[i] + _INV_E))
+            g_t + g_n * (mu_dry + (mu_dry - mu_wet)
+                         * (blocks[MASS, i] / blocks[WATER_REF, i] + _INV_E))
         ) * (1.0 + 1e-9)
         k = step + 1
         while k < best:
-            w = _water(i, k, clock, water_base, water_rate)
-            m_star, fa_x, fa_y, threshold, _ = _block_terms(
-                i, w, x, y, 0.0, 0.0, fx, fy, mass, water_ref, surf, geom, viscosity
-            )
+            w = _water(i, k, clock, blocks)
+            m_star, fa_x, fa_y, threshold, _ = _block_terms(i, w, x, y, 0.0, 0.0, fx, fy,
+                                                            blocks, surf, geom)
             margin = math.hypot(fa_x, fa_y) - threshold
             if margin >= 0.0:
                 best = k
@@ -298,7 +306,7 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, mass, water_base, wat
             # the margin is bounded above by m*(|g_t| - g_n mu_wet) + |P| - c', which only
             # falls with wetting when |g_t| <= g_n mu_wet: then a negative bound is final
             if g_t <= g_n * mu_wet and (
-                m_star * (g_t - g_n * mu_wet) + p_mag - surf[4, ix, iy] < 0.0
+                m_star * (g_t - g_n * mu_wet) + p_mag - cohesion < 0.0
             ):
                 break
             jump = -margin / lipschitz
@@ -309,9 +317,8 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, mass, water_base, wat
 
 
 @njit(cache=True)
-def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, mass, water_base, water_rate, water_ref,
-          surf, geom, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j, nlist, fparams,
-          info):
+def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, blocks, surf, geom, bond_i, bond_j,
+          bond_rest, bond_alive, pair_i, pair_j, nlist, fparams, info):
     """Forces and accelerations of the current state (before the first step)."""
     broken = pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j,
                          nlist[0], fparams, info)
@@ -321,10 +328,9 @@ def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, mass, water_base, water_rate
     if broken > 0:
         nlist[1] = 1
     for i in range(x.size):
-        w = _water(i, clock[0], clock, water_base, water_rate)
-        m_star, fa_x, fa_y, _, a_fric = _block_terms(
-            i, w, x, y, vx[i], vy[i], fx, fy, mass, water_ref, surf, geom, fparams[VISCOSITY]
-        )
+        w = _water(i, clock[0], clock, blocks)
+        m_star, fa_x, fa_y, _, a_fric = _block_terms(i, w, x, y, vx[i], vy[i], fx, fy, blocks,
+                                                     surf, geom)
         ax[i] = fa_x / m_star
         ay[i] = fa_y / m_star
         afr[i] = a_fric
@@ -333,7 +339,7 @@ def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, mass, water_base, water_rate
 
 @njit(cache=True)
 def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving,
-            trigger_step, mass, water_base, water_rate, water_ref, surf, geom,
+            trigger_step, blocks, surf, geom,
             bond_i, bond_j, bond_rest, bond_alive, bond_ptr, bond_adj, bond_adj_id,
             pair_i, pair_j, nlist, x_ref, y_ref, fparams, counters, record_every,
             rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar, quiescent_skip, info):
@@ -357,7 +363,6 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
     dt = fparams[DT]
     h = 0.5 * dt
     v_d = fparams[V_THRESHOLD]
-    viscosity = fparams[VISCOSITY]
     half_skin2 = (0.5 * fparams[SKIN]) ** 2
     r_list = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE) + fparams[SKIN]
     n = x.size
@@ -366,8 +371,7 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
         # a pending list rebuild may change the frozen forces: take one plain step first
         if quiescent_skip and counters[0] == 0 and not nlist[1]:
             target = min(
-                next_trigger_step(step, step_end, clock, x, y, fx, fy, mass, water_base,
-                                  water_rate, water_ref, surf, geom, viscosity) - 1,
+                next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom) - 1,
                 step_end,
             )
             if target > step:
@@ -377,9 +381,8 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
                                               pair_i, pair_j, nlist[0], fparams)
                     for s in range(first, target + 1, record_every):
                         _write_record((s - clock[2]) // record_every - 1, s, clock, x, y, vx,
-                                      vy, moving, mass, water_base, water_rate, counters,
-                                      energy, rec_x, rec_y, rec_vx, rec_vy, rec_moving,
-                                      rec_scalar)
+                                      vy, moving, blocks, counters, energy, rec_x, rec_y,
+                                      rec_vx, rec_vy, rec_moving, rec_scalar)
                 clock[0] = target
                 continue
 
@@ -432,10 +435,9 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
         step += 1
         clock[0] = step
         for i in range(n):
-            w = _water(i, step, clock, water_base, water_rate)
-            m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
-                i, w, x, y, vhx[i], vhy[i], fx, fy, mass, water_ref, surf, geom, viscosity
-            )
+            w = _water(i, step, clock, blocks)
+            m_star, fa_x, fa_y, threshold, a_fric = _block_terms(i, w, x, y, vhx[i], vhy[i],
+                                                                 fx, fy, blocks, surf, geom)
             ax[i] = fa_x / m_star
             ay[i] = fa_y / m_star
             afr[i] = a_fric
@@ -466,7 +468,7 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
             energy = potential_energy(x, y, bond_i, bond_j, bond_rest, bond_alive, pair_i,
                                       pair_j, nlist[0], fparams)
             _write_record((step - clock[2]) // record_every - 1, step, clock, x, y, vx, vy,
-                          moving, mass, water_base, water_rate, counters, energy, rec_x,
-                          rec_y, rec_vx, rec_vy, rec_moving, rec_scalar)
+                          moving, blocks, counters, energy, rec_x, rec_y, rec_vx, rec_vy,
+                          rec_moving, rec_scalar)
     info[0] = OK
     return OK

@@ -6,6 +6,7 @@ import math
 import sys
 
 import numpy as np
+import xarray as xr
 from tqdm.auto import tqdm
 
 from . import _kernels as K
@@ -51,6 +52,11 @@ class BlockModel:
         Water absorbed per step by each block (default ``params.water_per_step``).
     water_ref : array_like of float, optional
         Per-block wetting scale of the friction decay (default ``params.water_ref``).
+    area : array_like of float, optional
+        Per-block factor of the surface's cohesion (default 1: in paper mode the cohesion is
+        a force per block; the grid component stores a stress and passes each block's area).
+    drag : array_like of float, optional
+        Per-block viscous coefficient (default ``params.viscosity``).
     break_force : float
         Tension (force) above which a bond breaks, beside the geometric cutoff; default
         ``inf``, the paper's rule (cutoff only).
@@ -70,7 +76,7 @@ class BlockModel:
 
     def __init__(self, x, y, mass, params, *, vx=None, vy=None, water=None, seed=0,
                  quiescent_skip=True, surface=None, water_rate=None, water_ref=None,
-                 break_force=math.inf):
+                 area=None, drag=None, break_force=math.inf):
         if not isinstance(params, Parameters):
             raise ValueError(f"params must be a Parameters instance, got {type(params)!r}")
         x = _block_array("x", x)
@@ -79,15 +85,22 @@ class BlockModel:
         self.params = params
         self.seed = int(seed)
         self.quiescent_skip = bool(quiescent_skip)
-        self.mass = _block_array("mass", mass, n, positive=True)
         self.x, self.y = x, y
         self.vx = _block_array("vx", 0.0 if vx is None else vx, n)
         self.vy = _block_array("vy", 0.0 if vy is None else vy, n)
-        rate = params.water_per_step if water_rate is None else water_rate
-        ref = params.water_ref if water_ref is None else water_ref
-        self._water_base = _block_array("water", 0.0 if water is None else water, n, min_=0)
-        self._water_rate = _block_array("water_rate", rate, n, min_=0.0)
-        self._water_ref = _block_array("water_ref", ref, n, positive=True, allow_inf=True)
+        self._blocks = np.empty((K.N_BLOCK_PROPS, n))
+        self._blocks[K.MASS] = _block_array("mass", mass, n, positive=True)
+        self._blocks[K.WATER_BASE] = _block_array("water", 0.0 if water is None else water, n,
+                                                  min_=0.0)
+        self._blocks[K.WATER_RATE] = _block_array(
+            "water_rate", params.water_per_step if water_rate is None else water_rate, n,
+            min_=0.0)
+        self._blocks[K.WATER_REF] = _block_array(
+            "water_ref", params.water_ref if water_ref is None else water_ref, n,
+            positive=True, allow_inf=True)
+        self._blocks[K.AREA] = _block_array("area", 1.0 if area is None else area, n, min_=0.0)
+        self._blocks[K.DRAG] = _block_array(
+            "drag", params.viscosity if drag is None else drag, n, min_=0.0)
         if not (break_force > 0):
             raise ValueError(f"break_force must be > 0 (inf: cutoff only), got {break_force!r}")
         if surface is None:
@@ -97,9 +110,8 @@ class BlockModel:
         self.surface = surface
         self._x0, self._y0 = x.copy(), y.copy()
         self._fparams = np.zeros(K.N_FPARAMS)
-        self._fparams[[K.DT, K.SPACING, K.STIFFNESS, K.EXPONENT, K.CUTOFF, K.VISCOSITY]] = (
-            params.dt, params.spacing, params.stiffness, params.exponent, params.cutoff,
-            params.viscosity)
+        self._fparams[[K.DT, K.SPACING, K.STIFFNESS, K.EXPONENT, K.CUTOFF]] = (
+            params.dt, params.spacing, params.stiffness, params.exponent, params.cutoff)
         self._fparams[[K.V_THRESHOLD, K.BREAK_FORCE, K.MIN_DISTANCE, K.SKIN]] = (
             params.v_threshold, break_force, MIN_DISTANCE_FRACTION * params.spacing,
             SKIN_FRACTION * params.spacing)
@@ -117,9 +129,9 @@ class BlockModel:
         self._vhx, self._vhy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
         status = K.prime(self._clock, x, y, self.vx, self.vy, self._ax, self._ay, self._afr,
-                         self._fx, self._fy, self.mass, self._water_base, self._water_rate,
-                         self._water_ref, surface.layers, surface.geometry, *self._bonds[:4],
-                         *self._pairs, self._nlist, self._fparams, self._info)
+                         self._fx, self._fy, self._blocks, surface.layers, surface.geometry,
+                         *self._bonds[:4], *self._pairs, self._nlist, self._fparams,
+                         self._info)
         self._raise_on(status)
 
     @classmethod
@@ -176,6 +188,11 @@ class BlockModel:
         return self.step * self.params.dt
 
     @property
+    def mass(self) -> np.ndarray:
+        """Dry mass of each block (a view)."""
+        return self._blocks[K.MASS]
+
+    @property
     def moving(self) -> np.ndarray:
         """Whether each block is moving (a copy)."""
         return self.moving_flags.astype(bool)
@@ -183,7 +200,15 @@ class BlockModel:
     @property
     def water(self) -> np.ndarray:
         """Absorbed water of each block now (mass)."""
-        return self._water_base + (self.step - self._clock[1]) * self._water_rate
+        b = self._blocks
+        return b[K.WATER_BASE] + (self.step - self._clock[1]) * b[K.WATER_RATE]
+
+    def set_water_rate(self, water_rate) -> None:
+        """Absorb ``water_rate`` (mass per step, per block or one value) from now on."""
+        rate = _block_array("water_rate", water_rate, self.n_blocks, min_=0.0)
+        self._blocks[K.WATER_BASE] = self.water
+        self._clock[1] = self._clock[0]
+        self._blocks[K.WATER_RATE] = rate
 
     @property
     def trigger_time(self) -> np.ndarray:
@@ -200,6 +225,60 @@ class BlockModel:
         """Total pair energy now (see :func:`landlab_mdslide.md.forces.pair_energy`)."""
         return float(K.potential_energy(self.x, self.y, *self._bonds[:4], *self._pairs,
                                         self._nlist[0], self._fparams))
+
+    # ------------------------------------------------------------ save/load
+
+    _STATE_ARRAYS = ("x", "y", "vx", "vy", "moving_flags", "_x0", "_y0", "_blocks", "_ax",
+                     "_ay", "_afr", "_fx", "_fy", "_trigger_step", "_clock", "_counters",
+                     "_fparams", "_nlist", "_x_ref", "_y_ref")
+
+    def state(self) -> xr.Dataset:
+        """The whole model state as a Dataset; :meth:`from_state` continues it bit for bit.
+
+        Examples
+        --------
+        >>> a = BlockModel.lattice(8, 4, Parameters(), seed=3)
+        >>> _ = a.run(150)
+        >>> b = BlockModel.from_state(a.state())
+        >>> bool((a.run(100).x == b.run(100).x).all())
+        True
+        """
+        data = {name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name))
+                for name in self._STATE_ARRAYS}
+        for k, name in enumerate(("bond_i", "bond_j", "bond_rest", "bond_alive", "bond_ptr",
+                                  "bond_adj", "bond_adj_id")):
+            data[name] = (f"{name}_dim", self._bonds[k])
+        data["pair_i"] = ("pair", self._pairs[0])
+        data["pair_j"] = ("pair", self._pairs[1])
+        data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
+        attrs = {**self.params.to_attrs(), "seed": self.seed,
+                 "quiescent_skip": int(self.quiescent_skip), "surface_x0": self.surface.x0,
+                 "surface_y0": self.surface.y0, "surface_cell": self.surface.cell}
+        return xr.Dataset(data, attrs=attrs)
+
+    @classmethod
+    def from_state(cls, state: xr.Dataset) -> BlockModel:
+        """Rebuild a model saved with :meth:`state` (e.g. after a netCDF round trip)."""
+        names = Parameters.__dataclass_fields__
+        self = cls.__new__(cls)
+        self.params = Parameters(**{k: float(state.attrs[k]) for k in names})
+        self.seed = int(state.attrs["seed"])
+        self.quiescent_skip = bool(state.attrs["quiescent_skip"])
+        self.surface = Surface(float(state.attrs["surface_x0"]),
+                               float(state.attrs["surface_y0"]),
+                               float(state.attrs["surface_cell"]),
+                               state["surface_layers"].values)
+        for name in cls._STATE_ARRAYS:
+            setattr(self, name, np.ascontiguousarray(state[name.lstrip("_")].values))
+        self._bonds = tuple(np.ascontiguousarray(state[name].values) for name in (
+            "bond_i", "bond_j", "bond_rest", "bond_alive", "bond_ptr", "bond_adj",
+            "bond_adj_id"))
+        self._pairs = (np.ascontiguousarray(state["pair_i"].values),
+                       np.ascontiguousarray(state["pair_j"].values))
+        n = self.x.size
+        self._vhx, self._vhy = np.zeros(n), np.zeros(n)
+        self._info = np.zeros(4, dtype=np.int64)
+        return self
 
     # -------------------------------------------------------------------- run
 
@@ -256,8 +335,7 @@ class BlockModel:
                 status = K.advance(
                     target, self._clock, self.x, self.y, self.vx, self.vy, self._ax,
                     self._ay, self._afr, self._fx, self._fy, self._vhx, self._vhy,
-                    self.moving_flags, self._trigger_step, self.mass, self._water_base,
-                    self._water_rate, self._water_ref, self.surface.layers,
+                    self.moving_flags, self._trigger_step, self._blocks, self.surface.layers,
                     self.surface.geometry, *self._bonds, *self._pairs, self._nlist,
                     self._x_ref, self._y_ref, self._fparams, self._counters, record_every,
                     records["x"], records["y"], records["vx"], records["vy"],
@@ -339,6 +417,13 @@ class BlockModel:
                 f"block {i} moved more than half the neighbour-list skin in one step at step "
                 f"{step} (t = {t:g}); reduce dt")
         raise RuntimeError(f"block-model kernel returned unknown status {status}")
+
+
+def _dims(name, arr):
+    if arr.ndim == 2:
+        return ("block_prop", "block")
+    return (f"{name.lstrip('_')}_dim",) if arr.size != arr.shape[0] or name in (
+        "_clock", "_counters", "_fparams", "_nlist") else ("block",)
 
 
 def _block_array(name, values, n=None, *, positive=False, min_=None, allow_inf=False):
