@@ -1,9 +1,11 @@
 """landlab_mdslide: a rainfall-driven, particle-based shallow-landslide model for Landlab.
 
+* :class:`MDShallowLandslider` -- the Landlab component (grid <-> blocks)
 * :mod:`landlab_mdslide.md` -- the block model of Martelloni, Bagnoli and Massaro (no Landlab)
 * :mod:`landlab_mdslide.analysis` -- the paper's measurements
 """
 
 from ._version import __version__
+from .component import MDShallowLandslider
 
-__all__ = ["__version__"]
+__all__ = ["MDShallowLandslider", "__version__"]

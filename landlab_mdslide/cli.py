@@ -1,4 +1,8 @@
-"""Command line: ``mdslide paper`` runs the paper's experiment with the block model alone."""
+"""Command line.
+
+``mdslide run``    a storm on a built-in synthetic hillslope (or your DEM), hour by hour
+``mdslide paper``  the paper's experiment with the block model alone
+"""
 
 from __future__ import annotations
 
@@ -55,9 +59,36 @@ def _paper(args) -> int:
     return 0
 
 
+def _run(args) -> int:
+    from . import jobs
+    from .synthetic import hillslope_hollow
+
+    if args.dem:
+        grid = jobs.load_dem(args.dem, soil_depth_m=args.soil_depth or 1.0)
+    else:
+        grid = hillslope_hollow()
+        if args.soil_depth is not None:
+            grid.at_node["soil__depth"][:] = args.soil_depth
+    slider, fields = jobs.run_storm(grid, rain_mm_per_hr=args.rain, storm_hours=args.hours,
+                                    dry_hours=args.dry_hours, seed=args.seed)
+    print("\n".join(jobs.write_outputs(grid, slider, fields, args.out)))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="mdslide", description=__doc__)
+    parser = argparse.ArgumentParser(prog="mdslide", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="a storm on a synthetic hillslope or your DEM")
+    run.add_argument("--dem", help="ESRI ASCII DEM (default: the built-in hillslope hollow)")
+    run.add_argument("--soil-depth", type=float, default=None,
+                     help="uniform soil depth in m (default: the hillslope's own, 1 m on a DEM)")
+    run.add_argument("--rain", type=float, default=25.0, help="rain rate, mm/h (default 25)")
+    run.add_argument("--hours", type=int, default=8, help="storm duration, h (default 8)")
+    run.add_argument("--dry-hours", type=int, default=2, help="dry hours after (default 2)")
+    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--out", default="mdslide_output", help="output folder")
+    run.set_defaults(func=_run)
     paper = sub.add_parser("paper", help="the paper's experiment with the block model alone")
     paper.add_argument("--nx", type=int, default=60, help="blocks downslope (default 60)")
     paper.add_argument("--ny", type=int, default=20, help="blocks across (default 20)")

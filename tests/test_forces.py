@@ -105,3 +105,20 @@ def test_kernel_forces_match_reference_and_newton(rng, free_params):
     assert np.abs(fx).max() > 0.1
     assert np.allclose(fx, rfx, atol=1e-12) and np.allclose(fy, rfy, atol=1e-12)
     assert abs(fx.sum()) < 1e-12 and abs(fy.sum()) < 1e-12
+
+
+def test_repulsive_contacts_have_no_attraction(free_params):
+    # two unbonded blocks drifting apart through [R, r_c]: attraction only in paper mode
+    for attraction, expect_pull in ((True, True), (False, False)):
+        model = BlockModel([0.0, 1.5], [0.0, 0.0], [1.0, 1.0], free_params,
+                           contact_attraction=attraction)
+        model.x[1] = 1.2
+        model._rebuild_pairs()
+        model.run(1)
+        fx, _ = model.pair_force_vectors
+        assert (fx[1] < 0) == expect_pull
+        assert (fx[1] == 0.0) == (not expect_pull)
+        model.x[1] = 0.8
+        model._rebuild_pairs()
+        model.run(1)
+        assert model.pair_force_vectors[0][1] > 0  # contacts always repel when pressed

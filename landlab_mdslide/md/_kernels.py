@@ -9,7 +9,7 @@ Layout of the small bookkeeping arrays (all int64 unless noted):
 ``counters``  ``[n_moving, n_started, n_stopped, n_broken]`` (started/stopped since last record)
 ``nlist``     ``[n_pairs, rebuild_requested]``
 ``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, v_threshold, break_force,
-              min_distance, skin]``
+              min_distance, skin, contact_attraction]``
 ``blocks``    float64, shape (6, n): per block ``mass`` (dry), ``water_base`` (water at step
               ``water_step_base``), ``water_rate`` (per step), ``water_ref`` (wetting scale),
               ``area`` (multiplies the surface's cohesion) and ``drag`` (viscous coefficient)
@@ -29,8 +29,9 @@ from .parameters import CUTOFF_TOLERANCE
 OK, PAIR_OVERFLOW, TOO_CLOSE, NOT_FINITE, STEP_TOO_LONG = 0, 1, 2, 3, 4
 
 # fparams slots
-DT, SPACING, STIFFNESS, EXPONENT, CUTOFF, V_THRESHOLD, BREAK_FORCE, MIN_DISTANCE, SKIN = range(9)
-N_FPARAMS = 9
+(DT, SPACING, STIFFNESS, EXPONENT, CUTOFF, V_THRESHOLD, BREAK_FORCE, MIN_DISTANCE, SKIN,
+ CONTACT_ATTRACTION) = range(10)
+N_FPARAMS = 10
 # rows of the per-block property array
 MASS, WATER_BASE, WATER_RATE, WATER_REF, AREA, DRAG = range(6)
 N_BLOCK_PROPS = 6
@@ -164,8 +165,9 @@ def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pai
     state is force-free) and break when stretched past ``rest * cutoff / spacing`` or, when
     ``break_force`` is finite, when their tension exceeds it; a broken bond is an ordinary
     pair from that step on. Other pairs interact at rest length ``spacing`` within the
-    inclusive ``cutoff``. Returns the number of bonds broken in
-    this call, or -1 when two blocks came closer than ``min_distance`` (``info`` names them).
+    inclusive ``cutoff`` (or, when ``contact_attraction`` is 0, only while closer than
+    ``spacing``: repulsive contacts). Returns the number of bonds broken in this call, or -1
+    when two blocks came closer than ``min_distance`` (``info`` names them).
     """
     fx[:] = 0.0
     fy[:] = 0.0
@@ -173,6 +175,7 @@ def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pai
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
     stretch_max = r_cut / spacing
     break_force, r_min = fparams[BREAK_FORCE], fparams[MIN_DISTANCE]
+    r_contact = r_cut if fparams[CONTACT_ATTRACTION] != 0.0 else spacing
     broken = 0
     for m in range(bond_i.size):
         if not bond_alive[m]:
@@ -191,7 +194,7 @@ def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pai
             broken += 1
             # from now on an ordinary contact, which the neighbour list only learns at its
             # next rebuild: apply the contact law here for this step
-            if r > r_cut:
+            if r > r_contact:
                 continue
             f = pair_force(r, spacing, k, b)
         f /= r
@@ -199,7 +202,7 @@ def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pai
         fy[i] += f * dy
         fx[j] -= f * dx
         fy[j] -= f * dy
-    r2_cut = r_cut * r_cut
+    r2_cut = r_contact * r_contact
     for p in range(n_pairs):
         i, j = pair_i[p], pair_j[p]
         dx = x[i] - x[j]
@@ -222,9 +225,11 @@ def pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i, pai
 @njit(cache=True)
 def potential_energy(x, y, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j, n_pairs,
                      fparams):
-    """Total pair energy: intact bonds about their rest length, other pairs within cutoff."""
+    """Total pair energy: intact bonds about their rest length, other pairs in contact."""
     spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
+    if fparams[CONTACT_ATTRACTION] == 0.0:
+        r_cut = spacing
     energy = 0.0
     for m in range(bond_i.size):
         if bond_alive[m]:

@@ -60,6 +60,9 @@ class BlockModel:
     break_force : float
         Tension (force) above which a bond breaks, beside the geometric cutoff; default
         ``inf``, the paper's rule (cutoff only).
+    contact_attraction : bool
+        Whether unbonded pairs attract within the cutoff (the paper's law, default) or only
+        repel while closer than ``spacing`` (granular contacts, used by the grid component).
 
     Examples
     --------
@@ -76,7 +79,7 @@ class BlockModel:
 
     def __init__(self, x, y, mass, params, *, vx=None, vy=None, water=None, seed=0,
                  quiescent_skip=True, surface=None, water_rate=None, water_ref=None,
-                 area=None, drag=None, break_force=math.inf):
+                 area=None, drag=None, break_force=math.inf, contact_attraction=True):
         if not isinstance(params, Parameters):
             raise ValueError(f"params must be a Parameters instance, got {type(params)!r}")
         x = _block_array("x", x)
@@ -112,9 +115,10 @@ class BlockModel:
         self._fparams = np.zeros(K.N_FPARAMS)
         self._fparams[[K.DT, K.SPACING, K.STIFFNESS, K.EXPONENT, K.CUTOFF]] = (
             params.dt, params.spacing, params.stiffness, params.exponent, params.cutoff)
-        self._fparams[[K.V_THRESHOLD, K.BREAK_FORCE, K.MIN_DISTANCE, K.SKIN]] = (
+        self._fparams[[K.V_THRESHOLD, K.BREAK_FORCE, K.MIN_DISTANCE, K.SKIN,
+                       K.CONTACT_ATTRACTION]] = (
             params.v_threshold, break_force, MIN_DISTANCE_FRACTION * params.spacing,
-            SKIN_FRACTION * params.spacing)
+            SKIN_FRACTION * params.spacing, float(bool(contact_attraction)))
         self._clock = np.zeros(3, dtype=np.int64)
         self.moving_flags = (np.hypot(self.vx, self.vy) > 0).astype(np.uint8)
         self._trigger_step = np.where(self.moving_flags, 0, -1).astype(np.int64)

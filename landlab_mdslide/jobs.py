@@ -1,0 +1,124 @@
+"""The package's main job: a storm on a landscape, hour by hour, with files written out."""
+
+from __future__ import annotations
+
+import pathlib
+
+import numpy as np
+import xarray as xr
+from tqdm.auto import tqdm
+
+from .component import MDShallowLandslider
+
+#: Fields recorded every hour in ``fields.nc``.
+RECORDED = ("soil__depth", "topographic__elevation", "landslide__factor_of_safety",
+            "landslide__unstable_mask", "landslide__failed", "landslide__displacement",
+            "landslide__trigger_time", "landslide__erosion", "landslide__deposition")
+
+
+def load_dem(path, soil_depth_m=1.0):
+    """A grid from an ESRI ASCII DEM (``landlab.io.esri_ascii``), nodata nodes closed."""
+    from landlab.io import esri_ascii
+
+    text = pathlib.Path(path).read_text()
+    nodata = esri_ascii.parse(text).get("nodata_value", -9999.0)
+    grid = esri_ascii.loads(text, name="topographic__elevation", at="node")
+    z = grid.at_node["topographic__elevation"]
+    grid.set_nodata_nodes_to_closed(z, nodata)
+    grid.add_full("soil__depth", float(soil_depth_m), at="node")
+    return grid
+
+
+def run_storm(grid, *, rain_mm_per_hr=25.0, storm_hours=8, dry_hours=2, seed=0,
+              progress=None, **component_kwargs):
+    """Run ``MDShallowLandslider`` hourly through a storm and a dry spell.
+
+    Returns the component and an :class:`xarray.Dataset` of :data:`RECORDED` fields per hour
+    (dims ``time, y, x``; ``time`` in hours since the start of the storm).
+    """
+    rain = grid.add_zeros("rainfall__flux", at="node", clobber=True)
+    slider = MDShallowLandslider(grid, seed=seed, **component_kwargs)
+    frames, hours = [], []
+    total = storm_hours + dry_hours
+    for hour in tqdm(range(total), desc="storm", unit="h", disable=progress is False
+                     if progress is not None else None):
+        rain[:] = rain_mm_per_hr if hour < storm_hours else 0.0
+        slider.run_one_step(3600.0)
+        frames.append({name: grid.at_node[name].reshape(grid.shape).copy()
+                       for name in RECORDED})
+        hours.append(hour + 1.0)
+    return slider, _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours, seed)
+
+
+def _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours, seed):
+    y = grid.y_of_node.reshape(grid.shape)[:, 0]
+    x = grid.x_of_node.reshape(grid.shape)[0]
+    data = {}
+    for name in RECORDED:
+        info = MDShallowLandslider._info[name]
+        stack = np.stack([f[name] for f in frames])
+        if stack.dtype == bool:
+            stack = stack.astype(np.int8)
+        data[name] = (("time", "y", "x"), stack,
+                      {"units": info["units"], "long_name": info["doc"].strip()})
+    coords = {"time": ("time", np.asarray(hours), {"units": "h", "long_name": "storm time"}),
+              "y": ("y", y, {"units": "m"}), "x": ("x", x, {"units": "m"})}
+    attrs = {"rain_mm_per_hr": rain_mm_per_hr, "storm_hours": storm_hours, "seed": seed}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def summarise(grid, slider, fields):
+    """Failed area, volume moved, first trigger, exported volume: lines of text."""
+    cell = grid.dx * grid.dy
+    failed = grid.at_node["landslide__failed"]
+    moved_m3 = float(grid.at_node["landslide__erosion"].sum() * cell)
+    trig = grid.at_node["landslide__trigger_time"]
+    first = f"{np.nanmin(trig) / 3600.0:.2f} h" if np.isfinite(trig).any() else "none"
+    return [
+        f"grid: {grid.shape[0]} x {grid.shape[1]} nodes of {grid.dx:g} m; "
+        f"storm {fields.attrs['rain_mm_per_hr']:g} mm/h for {fields.attrs['storm_hours']} h, "
+        f"then dry to {fields.time.values[-1]:g} h",
+        f"failed area: {failed.sum() * cell:.0f} m2 ({int(failed.sum())} nodes)",
+        f"soil volume moved: {moved_m3:.1f} m3; exported off the grid: "
+        f"{slider.exported_volume:.1f} m3",
+        f"first trigger: {first}; largest displacement: "
+        f"{grid.at_node['landslide__displacement'].max():.1f} m",
+    ]
+
+
+def write_outputs(grid, slider, fields, out):
+    """``fields.nc``, four PNG maps and ``summary.txt`` in folder ``out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from landlab.plot import imshow_grid
+
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    fields.to_netcdf(out / "fields.nc")
+    trig_h = grid.at_node["landslide__trigger_time"] / 3600.0
+    change = grid.at_node["landslide__deposition"] - grid.at_node["landslide__erosion"]
+    maps = {
+        "factor_of_safety.png": (np.minimum(grid.at_node["landslide__factor_of_safety"], 3.0),
+                                 "factor of safety (capped at 3)", "RdYlGn", None),
+        "trigger_time.png": (np.ma.masked_invalid(trig_h), "trigger time [h]", "viridis",
+                             None),
+        "displacement.png": (grid.at_node["landslide__displacement"], "displacement [m]",
+                             "magma_r", None),
+        "erosion_deposition.png": (change, "deposition - erosion [m]", "RdBu",
+                                   float(np.abs(change).max()) or 1.0),
+    }
+    written = []
+    for name, (values, label, cmap, limit) in maps.items():
+        fig = plt.figure(figsize=(5, 7))
+        kwargs = {"vmin": -limit, "vmax": limit} if limit else {}
+        imshow_grid(grid, values, cmap=cmap, colorbar_label=label, plot_name=label, **kwargs)
+        fig.savefig(out / name, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        written.append(out / name)
+    lines = summarise(grid, slider, fields)
+    lines.append("wrote " + ", ".join(str(p) for p in [out / "fields.nc", *written,
+                                                        out / "summary.txt"]))
+    (out / "summary.txt").write_text("\n".join(lines) + "\n")
+    return lines
