@@ -1,0 +1,42 @@
+import numpy as np
+import pytest
+from landlab import RasterModelGrid
+from landlab.io import esri_ascii
+
+from landlab_mdslide import cli
+
+
+def test_paper_command_writes_its_files(tmp_path, capsys):
+    assert cli.main(["paper", "--nx", "20", "--ny", "8", "--steps", "400",
+                     "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "first trigger at step" in out
+    for name in ("paper_run.nc", "paper_blocks.png", "paper_mean_velocity.png",
+                 "summary.txt"):
+        assert (tmp_path / name).stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_run_command_on_a_dem(tmp_path, capsys):
+    grid = RasterModelGrid((20, 12), xy_spacing=10.0)
+    z = 400.0 - np.tan(np.radians(34.0)) * grid.y_of_node
+    grid.add_field("topographic__elevation", z, at="node")
+    dem = tmp_path / "slope.asc"
+    dem.write_text(esri_ascii.dump(grid, name="topographic__elevation"))
+    out = tmp_path / "out"
+    assert cli.main(["run", "--dem", str(dem), "--soil-depth", "1.0", "--rain", "30",
+                     "--hours", "4", "--dry-hours", "1", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "failed area" in text and "first trigger" in text
+    for name in ("fields.nc", "factor_of_safety.png", "trigger_time.png", "displacement.png",
+                 "erosion_deposition.png", "summary.txt"):
+        assert (out / name).stat().st_size > 0
+    import xarray as xr
+
+    with xr.open_dataset(out / "fields.nc") as ds:
+        assert ds.sizes["time"] == 5 and ds.soil__depth.attrs["units"] == "m"
+
+
+def test_bad_option_is_a_clean_error(tmp_path, capsys):
+    assert cli.main(["paper", "--viscosity", "-1", "--out", str(tmp_path)]) == 2
+    assert "viscosity" in capsys.readouterr().err
