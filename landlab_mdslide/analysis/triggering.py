@@ -101,3 +101,43 @@ def _trigger_time_one(mass, cohesion, mu_s, mu_slow, p):
     if excess(t_lo) >= 0.0:
         return t_lo
     return brentq(excess, t_lo, t_hi, xtol=1e-14, rtol=1e-14, maxiter=500)
+
+
+def centre_of_mass_start_time(ds, epsilon):
+    """The paper's landslide start time ``T*``: first time the centre of mass moved > epsilon.
+
+    Paper eq. int5, ``sum m*_i (x_i(T*) - x_i(0)) / sum m*_i > epsilon`` (the paper divides by
+    ``sum m_i``; the centre of mass needs the same weights above and below). Uses the record's
+    ``com_shift`` when present, else computes it from ``x``, ``x0`` and ``mass`` (+ ``water``).
+    Returns NaN if the centre of mass never moves that far.
+
+    Examples
+    --------
+    >>> import numpy as np, xarray as xr
+    >>> ds = xr.Dataset({"com_shift": ("time", [0.0, 0.01, 0.2, 0.5])},
+    ...                 coords={"time": [1.0, 2.0, 3.0, 4.0]})
+    >>> float(centre_of_mass_start_time(ds, 0.1))
+    3.0
+    """
+    if not epsilon >= 0:
+        raise ValueError(f"epsilon must be >= 0, got {epsilon!r}")
+    if "com_shift" in ds:
+        shift = ds.com_shift.values
+    else:
+        weight = ds.mass.values + (ds.water.values if "water" in ds else 0.0)
+        shift = (ds.x.values - ds.x0.values) @ weight / weight.sum()
+    above = np.flatnonzero(shift > epsilon)
+    return float(ds.time.values[above[0]]) if above.size else math.nan
+
+
+def onset_steps(ds):
+    """Steps at which at least one block started to move (needs ``record_every=1``)."""
+    steps = ds.step.values
+    if steps.size > 1 and not (np.diff(steps) == 1).all():
+        raise ValueError("onsets need a record of every step (run with record_every=1)")
+    return steps[ds.n_started.values > 0]
+
+
+def inter_event_times(ds):
+    """Steps between successive onsets of motion (the paper's Table 2 samples)."""
+    return np.diff(onset_steps(ds))

@@ -25,7 +25,7 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
 
     Variables: per record and block ``x, y, vx, vy, moving``; per block ``mass, water,
     trigger_time, x0, y0``; per record ``kinetic_energy, potential_energy, n_moving,
-    n_started, n_stopped, n_broken, x_com, y_com``. Every variable has ``units`` and
+    n_started, n_stopped, n_broken, x_com, y_com, com_shift``. Every variable has ``units`` and
     ``long_name``; the attributes hold every parameter, the seed, the package version and a
     history line, so ``to_netcdf`` writes a complete record.
     """
@@ -33,6 +33,12 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
     p = model.params
     time = np.asarray(steps, dtype=np.float64) * p.dt
     scal = records["scalars"]
+    # the weights m* = m + w(step) of each record (water rates are constant within a run)
+    b = model._blocks
+    m_star = b[K.MASS] + b[K.WATER_BASE] + np.outer(np.asarray(steps) - model._clock[1],
+                                                    b[K.WATER_RATE])
+    com_shift = (np.sum(m_star * (records["x"] - model._x0), axis=1) / m_star.sum(axis=1)
+                 if len(steps) else np.empty(0))
 
     def var(dims, data, unit, long_name, **extra):
         return (dims, data, {"units": u[unit], "long_name": long_name, **extra})
@@ -65,6 +71,9 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
         "x_com": var(("time",), scal[:, K.X_COM], "length",
                      "downslope centre of mass (weights m* = m + w)"),
         "y_com": var(("time",), scal[:, K.Y_COM], "length", "cross-slope centre of mass"),
+        "com_shift": var(("time",), com_shift, "length",
+                         "downslope shift of the centre of mass from the initial positions, "
+                         "sum m* (x - x0) / sum m*"),
     }
     coords = {
         "time": ("time", time, {"units": u["time"], "long_name": "model time"}),
