@@ -2,6 +2,7 @@
 
 ``mdslide run``    a storm on a built-in synthetic hillslope (or your DEM), hour by hour
 ``mdslide paper``  the paper's experiment with the block model alone
+``mdslide reproduce``  regenerate docs/reproduction.md and its figures
 """
 
 from __future__ import annotations
@@ -75,6 +76,13 @@ def _run(args) -> int:
     return 0
 
 
+def _reproduce(args) -> int:
+    from .reproduction import reproduce
+
+    print(f"wrote {reproduce(args.out, report=args.report, seed=args.seed)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mdslide", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -99,6 +107,12 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--seed", type=int, default=0)
     paper.add_argument("--out", default="mdslide_paper", help="output folder")
     paper.set_defaults(func=_paper)
+    rep = sub.add_parser("reproduce", help="the paper's experiments at three viscosities: "
+                         "figures and a Markdown report")
+    rep.add_argument("--out", default="docs/reproduction", help="figure folder")
+    rep.add_argument("--report", default=None, help="report path (default: <out>.md)")
+    rep.add_argument("--seed", type=int, default=0)
+    rep.set_defaults(func=_reproduce)
     return parser
 
 

@@ -76,3 +76,62 @@ def plot_trigger_times(ds, ax=None):
     ax.set_ylabel(_label(ds.y0))
     ax.legend(loc="upper right", fontsize="small")
     return ax
+
+
+def plot_distribution(fit, ax=None, label=None):
+    """A histogram and its fitted law (:func:`~landlab_mdslide.analysis.fit_distribution`)
+    on log-log axes (semi-log x for ``lognormal``, whose ``x`` is already a logarithm).
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from landlab_mdslide.analysis import fit_distribution
+    >>> fit = fit_distribution(np.random.default_rng(0).pareto(1.5, 2000) + 1, "power_law")
+    >>> plot_distribution(fit).get_xscale()
+    'log'
+    """
+    ax = _axes(ax)
+    ax.plot(fit.x, fit.y, "o", ms=3, label=label or "histogram")
+    xs = np.linspace(fit.x.min(), fit.x.max(), 200) if fit.kind == "lognormal" else np.geomspace(
+        fit.x.min(), fit.x.max(), 200)
+    coeffs = ", ".join(f"{k} = {v:.4g}" for k, v in fit.coefficients.items())
+    ax.plot(xs, fit.curve(xs), "-", label=f"{fit.kind}: {coeffs}\nR² = {fit.goodness['r2']:.3f}")
+    if fit.kind != "lognormal":
+        ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.legend(fontsize="x-small")
+    return ax
+
+
+def plot_inverse_velocity(forecast, t=None, v=None, ax=None):
+    """Inverse velocity, the fitted Voight/Fukuzono curve and the forecast failure time."""
+    ax = _axes(ax)
+    if t is not None and v is not None:
+        with np.errstate(divide="ignore"):
+            ax.plot(t, 1.0 / np.asarray(v), ".", ms=2, color="0.6", label="1/v (all)")
+    ax.plot(forecast.t, forecast.inverse_velocity, ".", ms=3, label="1/v (fitted window)")
+    ax.plot(forecast.t, forecast.fitted, "-", label=f"Voight fit, alpha = {forecast.alpha:.2f}")
+    ax.axvline(forecast.t_failure, ls="--", color="k",
+               label=f"forecast t_f = {forecast.t_failure:.1f} ± {forecast.t_failure_sd:.1f}")
+    ax.set_xlabel("time")
+    ax.set_ylabel("1 / mean speed of the moving blocks")
+    ax.legend(fontsize="x-small")
+    return ax
+
+
+def plot_trigger_time_vs_slope(params, cohesions, slopes_deg=None, ax=None):
+    """Analytic triggering time of a mean block against slope, one curve per cohesion."""
+    from .analysis import analytic_trigger_time
+
+    ax = _axes(ax)
+    slopes_deg = np.linspace(25.0, 45.0, 81) if slopes_deg is None else np.asarray(slopes_deg)
+    for c in cohesions:
+        steps = [analytic_trigger_time(params.mass_mean, params.replace(slope_deg=float(s)),
+                                       cohesion=c) / params.dt for s in slopes_deg]
+        ax.plot(slopes_deg, steps, label=f"c' = {c:g}")
+    ax.set_xlabel("slope [degrees]")
+    ax.set_ylabel("triggering time [steps]")
+    ax.set_yscale("log")
+    ax.legend(fontsize="small")
+    return ax

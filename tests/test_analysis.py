@@ -2,10 +2,16 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from landlab_mdslide.analysis import (centre_of_mass_start_time, fit_distribution,
-                                      goodness_of_fit, inter_event_times,
-                                      inverse_velocity_forecast, kinetic_energy_increments,
-                                      layer_displacement, voight_inverse_velocity)
+from landlab_mdslide.analysis import (
+    centre_of_mass_start_time,
+    fit_distribution,
+    goodness_of_fit,
+    inter_event_times,
+    inverse_velocity_forecast,
+    kinetic_energy_increments,
+    layer_displacement,
+    voight_inverse_velocity,
+)
 from landlab_mdslide.md import BlockModel, Parameters
 
 N = 40000  # samples per known-law test: bin-count noise ~1 %, so 3-5 % tolerances
