@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .forces import pair_energy, pair_force, wet_friction
+from .forces import pair_energy, pair_force
 from .parameters import CUTOFF_TOLERANCE
 
 OK, PAIR_OVERFLOW, TOO_CLOSE, NOT_FINITE, STEP_TOO_LONG = 0, 1, 2, 3, 4
@@ -43,33 +43,34 @@ N_SCALARS = 8
 _INV_E = math.exp(-1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _zone(x, y, geom, nsx, nsy):
     ix = int(math.floor((x - geom[0]) / geom[2]))
     iy = int(math.floor((y - geom[1]) / geom[2]))
     return min(max(ix, 0), nsx - 1), min(max(iy, 0), nsy - 1)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _water(i, step, clock, blocks):
     return blocks[WATER_BASE, i] + (step - clock[1]) * blocks[WATER_RATE, i]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
     """Active force, static threshold and dynamic-friction deceleration of block ``i``.
 
     Paper eq. "condition": ``F_a = F_g + sum_j F_ij - mu v`` with ``F_g = m* g_t`` (eq. 1,
-    ``m* = m + w``); threshold ``F_s + c' = m* g cos(alpha) mu_s,eff + c'`` (eq. 3 corrected);
+    ``m* = m + w``); threshold ``F_s + c' = m* g cos(alpha) mu_s,eff + c'`` (eq. 3 corrected,
+    :func:`~landlab_mdslide.md.forces.wet_friction` written out to share its exponential);
     dynamic friction deceleration ``g cos(alpha) mu_d,eff`` (eq. 4 corrected: the paper drops
     ``g``; its direction is applied by :func:`_kick`). The zone's cohesion is scaled by the
     block's ``area`` (1 in paper mode, where cohesion is a force per block).
     """
     ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
     m_star = blocks[MASS, i] + water
-    water_ref = blocks[WATER_REF, i]
-    mu_s = wet_friction(surf[0, ix, iy], surf[1, ix, iy], water, water_ref)
-    mu_d = wet_friction(surf[2, ix, iy], surf[3, ix, iy], water, water_ref)
+    decay = math.exp(-water / blocks[WATER_REF, i])  # the same wetting for both frictions
+    mu_s = surf[1, ix, iy] + (surf[0, ix, iy] - surf[1, ix, iy]) * decay
+    mu_d = surf[3, ix, iy] + (surf[2, ix, iy] - surf[3, ix, iy]) * decay
     g_normal = surf[7, ix, iy]
     drag = blocks[DRAG, i]
     fa_x = m_star * surf[5, ix, iy] + fx[i] - drag * vx
@@ -78,7 +79,39 @@ def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
     return m_star, fa_x, fa_y, threshold, g_normal * mu_d
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _norm(x, y):
+    # sqrt(x^2 + y^2): libm's hypot guards against overflow nobody needs here, at 4x the cost
+    return math.sqrt(x * x + y * y)
+
+
+@njit(cache=True, inline="always")
+def _loaded(fa_x, fa_y, threshold):
+    """Whether the active force reaches the static threshold, ``|F_a| >= F_s + c'``.
+
+    The one test both the stepping and the quiescent skip use (``threshold >= 0``).
+    """
+    return fa_x * fa_x + fa_y * fa_y >= threshold * threshold
+
+
+@njit(cache=True, inline="always")
+def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
+    """A static block that cannot be loaded whatever its wetting: ``|F_a| < F_s,min + c'``.
+
+    ``mu_s,eff >= mu_slow``, so the threshold is at least ``m* g cos(alpha) mu_slow + c'``;
+    a block below that needs no exponential to know it stays put. Exact: it says yes only
+    where :func:`_loaded` would say no (the same ``F_a``, a threshold no larger).
+    """
+    ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
+    m_star = blocks[MASS, i] + water
+    drag = blocks[DRAG, i]
+    fa_x = m_star * surf[5, ix, iy] + fx[i] - drag * 0.0
+    fa_y = m_star * surf[6, ix, iy] + fy[i] - drag * 0.0
+    floor = m_star * surf[7, ix, iy] * surf[1, ix, iy] + surf[4, ix, iy] * blocks[AREA, i]
+    return fa_x * fa_x + fa_y * fa_y < floor * floor
+
+
+@njit(cache=True, inline="always")
 def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
     """Half kick ``v += h a`` with dynamic friction that never reverses the velocity.
 
@@ -89,16 +122,16 @@ def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
     but the block is moving, friction opposes F_a").
     """
     if vx != 0.0 or vy != 0.0:
-        if math.hypot(vx, vy) >= v_threshold:
+        if vx * vx + vy * vy >= v_threshold * v_threshold:
             nvx = vx + h * ax
             nvy = vy + h * ay
-            speed = math.hypot(nvx, nvy)
+            speed = _norm(nvx, nvy)
             dv = h * a_friction
             if speed <= dv:
                 return 0.0, 0.0
             scale = 1.0 - dv / speed
             return nvx * scale, nvy * scale
-    a = math.hypot(ax, ay)
+    a = _norm(ax, ay)
     if a == 0.0:
         return vx, vy
     scale = (a - min(a_friction, a)) / a
@@ -234,10 +267,10 @@ def potential_energy(x, y, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j
     for m in range(bond_i.size):
         if bond_alive[m]:
             i, j = bond_i[m], bond_j[m]
-            energy += pair_energy(math.hypot(x[i] - x[j], y[i] - y[j]), bond_rest[m], k, b)
+            energy += pair_energy(_norm(x[i] - x[j], y[i] - y[j]), bond_rest[m], k, b)
     for p in range(n_pairs):
         i, j = pair_i[p], pair_j[p]
-        r = math.hypot(x[i] - x[j], y[i] - y[j])
+        r = _norm(x[i] - x[j], y[i] - y[j])
         if r <= r_cut:
             energy += pair_energy(r, spacing, k, b)
     return energy
@@ -289,10 +322,10 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
         ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
         rate = blocks[WATER_RATE, i]
         cohesion = surf[4, ix, iy] * blocks[AREA, i]
-        g_t = math.hypot(surf[5, ix, iy], surf[6, ix, iy])
+        g_t = _norm(surf[5, ix, iy], surf[6, ix, iy])
         g_n = surf[7, ix, iy]
         mu_dry, mu_wet = surf[0, ix, iy], surf[1, ix, iy]
-        p_mag = math.hypot(fx[i], fy[i])
+        p_mag = _norm(fx[i], fy[i])
         lipschitz = rate * (
             g_t + g_n * (mu_dry + (mu_dry - mu_wet)
                          * (blocks[MASS, i] / blocks[WATER_REF, i] + _INV_E))
@@ -302,10 +335,10 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
             w = _water(i, k, clock, blocks)
             m_star, fa_x, fa_y, threshold, _ = _block_terms(i, w, x, y, 0.0, 0.0, fx, fy,
                                                             blocks, surf, geom)
-            margin = math.hypot(fa_x, fa_y) - threshold
-            if margin >= 0.0:
+            if _loaded(fa_x, fa_y, threshold):
                 best = k
                 break
+            margin = _norm(fa_x, fa_y) - threshold  # < 0 up to round-off: the jump's size
             if lipschitz == 0.0:
                 break
             # the margin is bounded above by m*(|g_t| - g_n mu_wet) + |P| - c', which only
@@ -314,7 +347,7 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
                 m_star * (g_t - g_n * mu_wet) + p_mag - cohesion < 0.0
             ):
                 break
-            jump = -margin / lipschitz
+            jump = max(-margin, 0.0) / lipschitz
             if jump >= best - k:
                 break
             k += max(1, int(jump))
@@ -402,7 +435,8 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
             else:
                 vhx[i] = 0.0
                 vhy[i] = 0.0
-        if nlist[1] or max_d2 > half_skin2:
+        rebuilt = bool(nlist[1]) or max_d2 > half_skin2
+        if rebuilt:
             n_pairs = find_pairs(x, y, r_list, bond_ptr, bond_adj, bond_adj_id, bond_alive,
                                  pair_i, pair_j)
             if n_pairs > pair_i.size:
@@ -418,6 +452,7 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
                     return STEP_TOO_LONG
 
         # 2. drift
+        drifted = counters[0] > 0
         for i in range(n):
             if moving[i]:
                 x[i] += dt * vhx[i]
@@ -426,9 +461,11 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
                     info[0], info[1], info[2], info[3] = NOT_FINITE, step + 1, i, -1
                     return NOT_FINITE
 
-        # 3. pair forces
-        broken = pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i,
-                             pair_j, nlist[0], fparams, info)
+        # 3. pair forces (unchanged, bit for bit, when nothing moved and the list is the same)
+        broken = 0
+        if drifted or rebuilt:
+            broken = pair_forces(x, y, fx, fy, bond_i, bond_j, bond_rest, bond_alive, pair_i,
+                                 pair_j, nlist[0], fparams, info)
         if broken < 0:
             info[0], info[1] = TOO_CLOSE, step + 1
             return TOO_CLOSE
@@ -441,15 +478,17 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
         clock[0] = step
         for i in range(n):
             w = _water(i, step, clock, blocks)
+            if not moving[i] and _surely_stable(i, w, x, y, fx, fy, blocks, surf, geom):
+                continue  # stays static; its a and a_fric are set when it triggers
             m_star, fa_x, fa_y, threshold, a_fric = _block_terms(i, w, x, y, vhx[i], vhy[i],
                                                                  fx, fy, blocks, surf, geom)
             ax[i] = fa_x / m_star
             ay[i] = fa_y / m_star
             afr[i] = a_fric
-            loaded = math.hypot(fa_x, fa_y) >= threshold
+            loaded = _loaded(fa_x, fa_y, threshold)
             if moving[i]:
                 nvx, nvy = _kick(vhx[i], vhy[i], ax[i], ay[i], a_fric, h, v_d)
-                if not loaded and math.hypot(nvx, nvy) < v_d:
+                if not loaded and nvx * nvx + nvy * nvy < v_d * v_d:
                     vx[i] = 0.0
                     vy[i] = 0.0
                     moving[i] = 0

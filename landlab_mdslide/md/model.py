@@ -392,7 +392,9 @@ class BlockModel:
         while (count := K.find_pairs(self.x, self.y, r_list, ptr, adj, adj_id, alive,
                                      *self._pairs)) > self._pairs[0].size:
             self._grow_pairs(count, rebuild=False)
-        self._nlist[:] = (count, 0)
+        # pending: the kernel rebuilds again and recomputes the pair forces at its next step
+        # (same list, so the same bits), in case the positions were changed from outside
+        self._nlist[:] = (count, 1)
         self._x_ref[:] = self.x
         self._y_ref[:] = self.y
 
