@@ -5,7 +5,10 @@ lookup, 2-1 bonds, viscosity):
 
 * ``sliding``  every block moves (static friction below tan(alpha), dynamic just below);
 * ``static``   no block moves and the quiescent skip is off, so every step is computed;
-* ``quiescent`` the paper preset up to its first trigger with the skip on (time per run).
+* ``quiescent`` the paper preset up to its first trigger with the skip on (time per run);
+* ``lammps``   when the ``lammps`` package is installed: the design's anchor, LAMMPS on the
+  same lattice with the same 2-1 force (``pair_style table``), cutoff 1.415, viscous drag and
+  gravity, no friction, one MPI rank and thread (``pip install lammps==2025.7.22.4.0 mpich``).
 
 Each figure is the median of ``--repeat`` timed runs after one warm-up run (numba compile).
 
@@ -17,10 +20,13 @@ Each figure is the median of ``--repeat`` timed runs after one warm-up run (numb
 from __future__ import annotations
 
 import argparse
+import ctypes
 import json
+import os
 import platform
 import statistics
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -44,7 +50,7 @@ def time_run(params, n_blocks, n_steps, repeat, quiescent_skip):
     for k in range(repeat + 1):  # the first run warms up the compiled kernels
         model = BlockModel.lattice(nx, ny, params, seed=k, quiescent_skip=quiescent_skip)
         start = time.perf_counter()
-        model.run(n_steps, record_every=n_steps)
+        model.advance(n_steps)
         seconds.append(time.perf_counter() - start)
     median = statistics.median(seconds[1:])
     return {"blocks": nx * ny, "steps": n_steps, "seconds": median,
@@ -62,11 +68,102 @@ def quiescent_phase(repeat):
     for _ in range(repeat + 1):
         model = BlockModel.lattice(60, 20, PAPER, seed=0)
         start = time.perf_counter()
-        model.run(first - 1, record_every=first - 1)
+        model.advance(first - 1)
         seconds.append(time.perf_counter() - start)
         assert model.step == first - 1 and not model.moving.any()
     return {"blocks": model.n_blocks, "steps": first - 1,
             "seconds": statistics.median(seconds[1:])}
+
+
+def _lammps():
+    """The LAMMPS Python module, or None when it is not installed."""
+    libdir = os.path.join(sys.prefix, "lib")
+    for name in ("libmpi.so.12", "libmpi.so"):
+        path = os.path.join(libdir, name)
+        if os.path.exists(path):  # the mpich wheel's library, before lammps dlopens it
+            ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
+            break
+    try:
+        from lammps import lammps
+    except (ImportError, OSError):
+        return None
+    return lammps
+
+
+def _two_one_table(path, r_min=0.5, r_cut=1.415, n=2000):
+    r = np.linspace(r_min, r_cut, n)
+    energy = np.log(r) + 1.0 / r - 1.0  # k = R = 1
+    force = 1.0 / r**2 - 1.0 / r
+    with open(path, "w") as f:
+        f.write(f"TWOONE\nN {n} R {r_min} {r_cut}\n\n")
+        for k in range(n):
+            f.write(f"{k + 1} {r[k]:.10f} {energy[k]:.12e} {force[k]:.12e}\n")
+
+
+def time_lammps(n_blocks, n_steps, repeat):
+    lammps = _lammps()
+    if lammps is None:
+        return None
+    nx, ny = lattice_shape(n_blocks)
+    with tempfile.TemporaryDirectory() as tmp:
+        table = os.path.join(tmp, "two_one.table")
+        _two_one_table(table)
+        lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+        for line in [
+            "units lj", "dimension 2", "atom_style atomic", "boundary p p p",
+            "lattice sq 1.0", f"region box block 0 {nx} 0 {ny} -0.5 0.5", "create_box 1 box",
+            "create_atoms 1 box", "mass 1 1.0", "pair_style table linear 2000",
+            f"pair_coeff 1 1 {table} TWOONE 1.415", "neighbor 0.3 bin",
+            "neigh_modify every 1 delay 0 check yes", "fix 1 all nve",
+            "fix 2 all viscous 0.01", "fix 3 all addforce 0.5 0.0 0.0",
+            "fix 4 all enforce2d", "timestep 0.01", "thermo 0", "run 10",
+        ]:
+            lmp.command(line)
+        seconds = []
+        for _ in range(repeat):
+            start = time.perf_counter()
+            lmp.command(f"run {n_steps}")
+            seconds.append(time.perf_counter() - start)
+        n_atoms = lmp.get_natoms()
+        lmp.close()
+    median = statistics.median(seconds)
+    return {"blocks": int(n_atoms), "steps": n_steps, "seconds": median,
+            "particle_steps_per_s": n_atoms * n_steps / median,
+            "ns_per_particle_step": 1e9 * median / (n_atoms * n_steps), "moving_at_end": -1}
+
+
+def fs_screen(n=1000, repeat=3):
+    """FS screen + patch labelling of an ``n x n`` grid, as the component does per step."""
+    from landlab_mdslide import coupling as cp
+
+    rng = np.random.default_rng(0)
+    shape, dx = (n, n), 10.0
+    y, x = np.mgrid[0:n, 0:n] * dx
+    z = (0.6 * y + 20.0 * np.sin(x / 300.0) * np.cos(y / 250.0)).ravel()
+    depth = rng.uniform(0.5, 2.0, n * n)
+    water = np.full(n * n, 0.05)
+    seconds = []
+    for _ in range(repeat + 1):
+        start = time.perf_counter()
+        dzdx, dzdy = cp.surface_gradient(shape, dx, dx, z)
+        mu = cp.wet_friction_coefficient(np.tan(np.radians(32.0)), water, 0.8, 0.05)
+        fs = cp.factor_of_safety(np.hypot(dzdx, dzdy), depth, water, 1800.0, mu, 2000.0)
+        labels, n_patches = cp.label_patches(shape, fs < 1.3, 1)
+        seconds.append(time.perf_counter() - start)
+    return {"nodes": n * n, "seconds": statistics.median(seconds[1:]),
+            "patches": int(n_patches), "unstable_fraction": float(np.mean(fs < 1.3))}
+
+
+def state_bytes_per_block(nx=200, ny=50):
+    """Bytes of model state per block (arrays the model keeps between steps)."""
+    model = BlockModel.lattice(nx, ny, PAPER, seed=0)
+    arrays = [getattr(model, name) for name in BlockModel._STATE_ARRAYS
+              if getattr(model, name).size >= model.n_blocks]
+    arrays += [*model._bonds, *model._pairs, model._vhx, model._vhy]
+    per_block = sum(a.nbytes for a in arrays) / model.n_blocks
+    surface = model.surface.layers.nbytes / model.n_blocks
+    return {"blocks": model.n_blocks, "bytes_per_block": per_block,
+            "surface_bytes_per_block": surface}
 
 
 def main(argv=None):
@@ -88,13 +185,33 @@ def main(argv=None):
                   f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
                   f"{row['ns_per_particle_step']:7.1f} ns/particle-step "
                   f"(moving at end: {row['moving_at_end']})", flush=True)
+    for n in args.sizes:
+        if n < 10**4 or n > 10**5:
+            continue  # the design's anchor range
+        steps = args.steps or max(20, min(2000, int(2e7 / n)))
+        row = time_lammps(n, steps, args.repeat)
+        if row is None:
+            print("lammps not installed: no LAMMPS column")
+            break
+        rows.append({"case": "lammps", **row})
+        print(f"{'lammps':8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
+              f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
+              f"{row['ns_per_particle_step']:7.1f} ns/particle-step", flush=True)
     q = quiescent_phase(args.repeat)
     print(f"quiescent phase of the paper run ({q['blocks']} blocks, {q['steps']} steps to the "
           f"first trigger): {q['seconds'] * 1e3:.3f} ms")
+    screen = fs_screen()
+    print(f"FS screen + patch labelling of a {screen['nodes']:,} node grid: "
+          f"{screen['seconds'] * 1e3:.1f} ms ({screen['patches']} patches, "
+          f"{100 * screen['unstable_fraction']:.0f} % of nodes below FS 1.3)")
+    memory = state_bytes_per_block()
+    print(f"model state: {memory['bytes_per_block']:.0f} bytes per block (+ surface raster "
+          f"{memory['surface_bytes_per_block']:.0f} bytes per block on the paper lattice)")
     result = {
         "machine": {"python": sys.version.split()[0], "platform": platform.platform(),
                     "processor": platform.processor() or platform.machine()},
         "date": time.strftime("%Y-%m-%d"), "rows": rows, "quiescent": q,
+        "fs_screen": screen, "state_memory": memory,
     }
     if args.json:
         with open(args.json, "w") as f:

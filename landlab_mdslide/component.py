@@ -494,7 +494,7 @@ class MDShallowLandslider(Component):
         under = self._node_at(*patch.map_positions())
         rate = np.where(under >= 0, rate_m_per_s[np.maximum(under, 0)], 0.0)
         patch.model.set_water_rate(cp.WATER_DENSITY * rate * patch.area_m2 * patch.md_dt_s)
-        patch.model.run(n_steps, record_every=n_steps)
+        patch.model.advance(n_steps)
         patch.had_motion |= bool(np.isfinite(patch.model.trigger_time).any())
 
     # ------------------------------------------------------------ write back

@@ -135,3 +135,15 @@ def test_set_water_rate_changes_the_wetting_from_now_on():
     model.set_water_rate(0.01)
     model.run(10, record_every=10)
     assert np.allclose(model.water, before + 0.1)
+
+
+def test_advance_is_run_without_records():
+    a = BlockModel.lattice(16, 6, Parameters(), seed=8)
+    b = BlockModel.lattice(16, 6, Parameters(), seed=8)
+    a.advance(700)
+    b.run(700, record_every=7)
+    assert a.step == b.step == 700
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.vx, b.vx)
+    assert np.array_equal(a.trigger_time, b.trigger_time, equal_nan=True)
+    with pytest.raises(ValueError, match="n_steps"):
+        a.advance(-3)

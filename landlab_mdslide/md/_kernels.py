@@ -307,6 +307,22 @@ def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, ener
 
 
 @njit(cache=True)
+def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
+    """Per-block constants of the skip's search: Lipschitz bound per step, |g_t|, g_n,
+    mu_slow, |P| and c' (see :func:`next_trigger_step`)."""
+    ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
+    g_t = _norm(surf[5, ix, iy], surf[6, ix, iy])
+    g_n = surf[7, ix, iy]
+    mu_dry, mu_wet = surf[0, ix, iy], surf[1, ix, iy]
+    lipschitz = blocks[WATER_RATE, i] * (
+        g_t + g_n * (mu_dry + (mu_dry - mu_wet)
+                     * (blocks[MASS, i] / blocks[WATER_REF, i] + _INV_E))
+    ) * (1.0 + 1e-9)
+    return (lipschitz, g_t, g_n, mu_wet, _norm(fx[i], fy[i]),
+            surf[4, ix, iy] * blocks[AREA, i])
+
+
+@njit(cache=True)
 def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
     """First step in ``(step, step_end]`` at which a static block would start to move.
 
@@ -314,23 +330,31 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
     stability margin ``|F_a| - (F_s + c')`` depends on its water only. The search advances
     conservatively with a Lipschitz bound of the margin per step, ``L = dw (|g_t| + g_n
     (mu_s + (mu_s - mu_slow)(m / w_ref + 1/e)))``, so it never steps over a crossing, and
-    evaluates the margin with the very function the stepping uses, so both agree on the step.
-    Returns ``step_end + 1`` when no block triggers.
+    decides with the very test the stepping uses (:func:`_loaded`), so both agree on the step.
+    Blocks are searched in the order of their first bound, and the search stops once that
+    bound passes the best step found. Returns ``step_end + 1`` when no block triggers.
     """
+    n = x.size
+    first = np.empty(n, dtype=np.int64)
+    for i in range(n):  # a lower bound on each block's trigger step
+        lipschitz = _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom)[0]
+        w = _water(i, step + 1, clock, blocks)
+        m_star, fa_x, fa_y, threshold, _ = _block_terms(i, w, x, y, 0.0, 0.0, fx, fy,
+                                                        blocks, surf, geom)
+        if _loaded(fa_x, fa_y, threshold):
+            first[i] = step + 1
+        elif lipschitz == 0.0:
+            first[i] = step_end + 1
+        else:
+            jump = max(_norm(fa_x, fa_y) - threshold, -1e300) / -lipschitz
+            first[i] = step + 1 + int(min(max(jump, 0.0), float(step_end - step)))
     best = step_end + 1
-    for i in range(x.size):
-        ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
-        rate = blocks[WATER_RATE, i]
-        cohesion = surf[4, ix, iy] * blocks[AREA, i]
-        g_t = _norm(surf[5, ix, iy], surf[6, ix, iy])
-        g_n = surf[7, ix, iy]
-        mu_dry, mu_wet = surf[0, ix, iy], surf[1, ix, iy]
-        p_mag = _norm(fx[i], fy[i])
-        lipschitz = rate * (
-            g_t + g_n * (mu_dry + (mu_dry - mu_wet)
-                         * (blocks[MASS, i] / blocks[WATER_REF, i] + _INV_E))
-        ) * (1.0 + 1e-9)
-        k = step + 1
+    for i in np.argsort(first, kind="mergesort"):
+        if first[i] >= best:
+            break
+        lipschitz, g_t, g_n, mu_wet, p_mag, cohesion = _trigger_search_terms(
+            i, x, y, fx, fy, blocks, surf, geom)
+        k = first[i]
         while k < best:
             w = _water(i, k, clock, blocks)
             m_star, fa_x, fa_y, threshold, _ = _block_terms(i, w, x, y, 0.0, 0.0, fx, fy,
@@ -338,15 +362,13 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
             if _loaded(fa_x, fa_y, threshold):
                 best = k
                 break
-            margin = _norm(fa_x, fa_y) - threshold  # < 0 up to round-off: the jump's size
             if lipschitz == 0.0:
                 break
             # the margin is bounded above by m*(|g_t| - g_n mu_wet) + |P| - c', which only
             # falls with wetting when |g_t| <= g_n mu_wet: then a negative bound is final
-            if g_t <= g_n * mu_wet and (
-                m_star * (g_t - g_n * mu_wet) + p_mag - cohesion < 0.0
-            ):
+            if g_t <= g_n * mu_wet and m_star * (g_t - g_n * mu_wet) + p_mag - cohesion < 0.0:
                 break
+            margin = _norm(fa_x, fa_y) - threshold  # < 0 up to round-off: the jump's size
             jump = max(-margin, 0.0) / lipschitz
             if jump >= best - k:
                 break
@@ -422,7 +444,9 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
                                       vy, moving, blocks, counters, energy, rec_x, rec_y,
                                       rec_vx, rec_vy, rec_moving, rec_scalar)
                 clock[0] = target
-                continue
+                if target >= step_end:
+                    continue
+                step = target  # the next step is the trigger: take it without searching again
 
         # 1. half kick, and the neighbour list for the positions it leads to
         max_d2 = 0.0

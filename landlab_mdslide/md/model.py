@@ -318,19 +318,31 @@ class BlockModel:
             if isinstance(value, bool) or int(value) != value or value < low:
                 raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
         n_steps, record_every = int(n_steps), int(record_every)
-        n_rec, n = n_steps // record_every, self.n_blocks
+        n_rec = n_steps // record_every
+        start = self.step
+        records = self._step(n_steps, record_every, n_rec, progress)
+        steps = start + record_every * np.arange(1, n_rec + 1)
+        return build_dataset(self, records, steps, units=PAPER_UNITS)
+
+    def advance(self, n_steps, progress=None) -> None:
+        """Advance ``n_steps`` steps like :meth:`run`, recording nothing (no Dataset)."""
+        if isinstance(n_steps, bool) or int(n_steps) != n_steps or n_steps < 0:
+            raise ValueError(f"n_steps must be an integer >= 0, got {n_steps!r}")
+        self._step(int(n_steps), int(n_steps) + 1, 0, progress)
+
+    def _step(self, n_steps, record_every, n_rec, progress):
+        n = self.n_blocks
         records = {
             "x": np.empty((n_rec, n)), "y": np.empty((n_rec, n)),
             "vx": np.empty((n_rec, n)), "vy": np.empty((n_rec, n)),
             "moving": np.empty((n_rec, n), dtype=np.uint8),
             "scalars": np.empty((n_rec, K.N_SCALARS)),
         }
-        start = self.step
-        self._clock[2] = start
-        end = start + n_steps
+        self._clock[2] = self.step
+        end = self.step + n_steps
         if progress is None:
             progress = sys.stderr.isatty() and n_steps * n > 10**8
-        chunk = n_steps if not progress else max(record_every, n_steps // 100)
+        chunk = n_steps if not progress else max(min(record_every, n_steps), n_steps // 100)
         with tqdm(total=n_steps, disable=not progress, desc="block model",
                   unit="step") as bar:
             while self.step < end:
@@ -349,8 +361,7 @@ class BlockModel:
                 else:
                     self._raise_on(status)
                 bar.update(self.step - before)
-        steps = start + record_every * np.arange(1, n_rec + 1)
-        return build_dataset(self, records, steps, units=PAPER_UNITS)
+        return records
 
     # -------------------------------------------------------------- internals
 
