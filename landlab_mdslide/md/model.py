@@ -137,6 +137,7 @@ class BlockModel:
                          *self._bonds[:4], *self._pairs, self._nlist, self._fparams,
                          self._info)
         self._raise_on(status)
+        self._nlist[1] = 0  # list and forces are fresh: nothing pending
 
     @classmethod
     def lattice(cls, nx, ny, params, seed=0, quiescent_skip=True, **kwargs):
