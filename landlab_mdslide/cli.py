@@ -3,6 +3,7 @@
 ``mdslide run``    a storm on a built-in synthetic hillslope (or your DEM), hour by hour
 ``mdslide paper``  the paper's experiment with the block model alone
 ``mdslide reproduce``  regenerate docs/reproduction.md and its figures
+``mdslide sweep``  an ensemble over a parameter grid and seeds, serial or on Dask
 """
 
 from __future__ import annotations
@@ -83,6 +84,63 @@ def _reproduce(args) -> int:
     return 0
 
 
+def _sweep(args) -> int:
+    import itertools
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .ensemble import run_ensemble
+    from .md import PAPER
+
+    names = [name for name, *_ in args.param]
+    fields = set(PAPER.to_attrs())
+    for name, *values in args.param:
+        if name not in fields or not values:
+            raise ValueError(f"--param {name}: need a Parameters field and at least one value;"
+                             f" fields: {sorted(fields)}")
+    grids = [[float(v) for v in values] for _, *values in args.param]
+    combos = list(itertools.product(*grids))
+    params = [PAPER.replace(**dict(zip(names, combo, strict=True)))
+              for combo in combos for _ in args.seeds]
+    seeds = [seed for _ in combos for seed in args.seeds]
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    kwargs = dict(nx=args.nx, ny=args.ny, n_steps=args.steps, record_every=args.record_every)
+    if args.scheduler or args.workers == 0:
+        ens = run_ensemble(params, seeds, **kwargs, client=args.scheduler)
+    else:
+        from dask.distributed import Client, LocalCluster
+
+        with LocalCluster(n_workers=args.workers, threads_per_worker=1,
+                          dashboard_address=None) as cluster, Client(cluster) as client:
+            ens = run_ensemble(params, seeds, **kwargs, client=client)
+    ens.to_netcdf(out / "ensemble.nc")
+    first = ens.trigger_time.min("block") / PAPER.dt
+    moved = ens.trigger_time.notnull().mean("block")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    x = ens[names[0]].values
+    for ax, values, label in ((axes[0], first.values, "first trigger [steps]"),
+                              (axes[1], moved.values, "fraction of blocks moved")):
+        ax.plot(x, values, "o", alpha=0.6)
+        ax.set_xlabel(names[0])
+        ax.set_ylabel(label)
+    fig.savefig(out / "sweep_summary.png", dpi=110)
+    lines = [f"sweep over {', '.join(names)}: {len(combos)} combinations x {len(args.seeds)} "
+             f"seeds = {ens.sizes['member']} members"]
+    for k in range(ens.sizes["member"]):
+        setting = ", ".join(f"{n} = {float(ens[n][k]):g}" for n in names)
+        lines.append(f"  {setting}, seed {int(ens.seed[k])}: first trigger "
+                     f"{float(first[k]):.0f} steps, {100 * float(moved[k]):.0f} % moved")
+    lines.append(f"wrote {out / 'ensemble.nc'}, {out / 'sweep_summary.png'}, "
+                 f"{out / 'summary.txt'}")
+    (out / "summary.txt").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="mdslide", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -113,6 +171,20 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--report", default=None, help="report path (default: <out>.md)")
     rep.add_argument("--seed", type=int, default=0)
     rep.set_defaults(func=_reproduce)
+    sw = sub.add_parser("sweep", help="an ensemble over parameters and seeds (Dask optional)")
+    sw.add_argument("--param", nargs="+", action="append", required=True,
+                    metavar=("NAME", "VALUE"),
+                    help="a Parameters field and its values, e.g. --param viscosity 0.05 0")
+    sw.add_argument("--seeds", type=int, nargs="+", default=[0])
+    sw.add_argument("--nx", type=int, default=30)
+    sw.add_argument("--ny", type=int, default=10)
+    sw.add_argument("--steps", type=int, default=2000)
+    sw.add_argument("--record-every", type=int, default=50)
+    sw.add_argument("--workers", type=int, default=0,
+                    help="LocalCluster workers (default 0: serial)")
+    sw.add_argument("--scheduler", default=None, help="address of a running Dask scheduler")
+    sw.add_argument("--out", default="mdslide_sweep")
+    sw.set_defaults(func=_sweep)
     return parser
 
 

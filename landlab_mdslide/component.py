@@ -101,6 +101,9 @@ class MDShallowLandslider(Component):
         Add the soil moved by the slides to ``topographic__elevation`` (default False).
     seed : int
         Seed of the block model (no global random state is used).
+    client : dask.distributed.Client or str, optional
+        Run the patches' block-model bursts as Dask tasks (a Client or a scheduler address);
+        the results are the same bits as without.
 
     Examples
     --------
@@ -216,7 +219,7 @@ class MDShallowLandslider(Component):
         "youngs_modulus_pa": 5e6, "tensile_strength_pa": 2000.0, "damping_per_s": 0.1,
         "v_threshold_m_per_s": 0.01, "blocks_per_cell": 2.0, "seed_fs": 1.3,
         "halo_cells": 1, "failure_displacement_m": 0.5, "md_dt_s": None,
-        "update_topography": False, "seed": 0,
+        "update_topography": False, "seed": 0, "client": None,
     }
 
     def __init__(self, grid, **kwargs):
@@ -229,6 +232,9 @@ class MDShallowLandslider(Component):
                              f"valid: {sorted(self._DEFAULTS)}")
         self._opts = {**self._DEFAULTS, **kwargs}
         _check_options(self._opts)
+        from .ensemble import _client
+
+        self._client = _client(self._opts["client"])[0]
         super().__init__(grid)
         created = [n for n in self._info if "out" == self._info[n]["intent"]
                    and n not in grid.at_node]
@@ -290,9 +296,8 @@ class MDShallowLandslider(Component):
             self._seed_sources()
             self._sources_done = True
         self._seed(fs_end < self._opts["seed_fs"])
+        self._advance_patches(rate, self._time_s + dt)
         target = self._time_s + dt
-        for patch in self._patches:
-            self._advance(patch, rate, target)
         self._water_m = water_end
         self._time_s = target
         self._write_back()
@@ -487,15 +492,25 @@ class MDShallowLandslider(Component):
         g = self._grid
         return cp.node_at(g.shape, g.dx, g.dy, g.xy_of_lower_left, X, Y)
 
-    def _advance(self, patch, rate_m_per_s, target_s):
-        n_steps = int(math.floor((target_s - patch.time_s) / patch.md_dt_s + 1e-9))
-        if n_steps <= 0:
-            return
-        under = self._node_at(*patch.map_positions())
-        rate = np.where(under >= 0, rate_m_per_s[np.maximum(under, 0)], 0.0)
-        patch.model.set_water_rate(cp.WATER_DENSITY * rate * patch.area_m2 * patch.md_dt_s)
-        patch.model.advance(n_steps)
-        patch.had_motion |= bool(np.isfinite(patch.model.trigger_time).any())
+    def _advance_patches(self, rate_m_per_s, target_s):
+        jobs = []
+        for patch in self._patches:
+            n_steps = int(math.floor((target_s - patch.time_s) / patch.md_dt_s + 1e-9))
+            if n_steps <= 0:
+                continue
+            under = self._node_at(*patch.map_positions())
+            rate = np.where(under >= 0, rate_m_per_s[np.maximum(under, 0)], 0.0)
+            jobs.append((patch, cp.WATER_DENSITY * rate * patch.area_m2 * patch.md_dt_s,
+                         n_steps))
+        if self._client is None or len(jobs) == 0:
+            models = [burst(patch.model, rate, n) for patch, rate, n in jobs]
+        else:
+            futures = [self._client.submit(burst, patch.model, rate, n, pure=False,
+                                           retries=3) for patch, rate, n in jobs]
+            models = self._client.gather(futures)
+        for (patch, _, _), model in zip(jobs, models, strict=True):
+            patch.model = model
+            patch.had_motion |= bool(np.isfinite(model.trigger_time).any())
 
     # ------------------------------------------------------------ write back
 
@@ -570,6 +585,13 @@ class MDShallowLandslider(Component):
         from .state import read_state
 
         return read_state(cls, path)
+
+
+def burst(model, water_rate, n_steps):
+    """One patch's block-model burst: a pure task (model in, advanced model out)."""
+    model.set_water_rate(water_rate)
+    model.advance(n_steps)
+    return model
 
 
 def _check_options(o):

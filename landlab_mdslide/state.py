@@ -39,7 +39,8 @@ def write_state(component, path):
         {name.lstrip("_"): ("node", getattr(component, name)) for name in _COMPONENT_ARRAYS}
         | ({"infiltration_last": ("node", infiltration_last)}
            if infiltration_last is not None else {}),
-        attrs={"options": json.dumps(component._opts), "time_s": component._time_s,
+        attrs={"options": json.dumps({k: v for k, v in component._opts.items()
+                                      if k != "client"}), "time_s": component._time_s,
                "exported_dissolved_m3": component._exported_dissolved_m3,
                "sources_done": int(component._sources_done),
                "n_patches_made": component._n_patches_made,

@@ -40,3 +40,20 @@ def test_run_command_on_a_dem(tmp_path, capsys):
 def test_bad_option_is_a_clean_error(tmp_path, capsys):
     assert cli.main(["paper", "--viscosity", "-1", "--out", str(tmp_path)]) == 2
     assert "viscosity" in capsys.readouterr().err
+
+
+def test_sweep_command(tmp_path, capsys):
+    assert cli.main(["sweep", "--param", "viscosity", "0.05", "0", "--seeds", "0", "1",
+                     "--nx", "12", "--ny", "5", "--steps", "300", "--out", str(tmp_path)]) == 0
+    assert "4 members" in capsys.readouterr().out
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "ensemble.nc") as ens:
+        assert ens.sizes["member"] == 4
+        assert sorted(set(ens.viscosity.values.tolist())) == [0.0, 0.05]
+    assert (tmp_path / "sweep_summary.png").stat().st_size > 0
+
+
+def test_sweep_rejects_unknown_parameter(tmp_path, capsys):
+    assert cli.main(["sweep", "--param", "viscosty", "0.1", "--out", str(tmp_path)]) == 2
+    assert "viscosty" in capsys.readouterr().err
