@@ -142,6 +142,14 @@ def _sweep(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``mdslide`` argument parser (subcommands ``run``, ``paper``, ``reproduce``, ``sweep``).
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["run", "--rain", "30", "--hours", "12"])
+    >>> args.command, args.rain, args.hours, args.out
+    ('run', 30.0, 12, 'mdslide_output')
+    """
     parser = argparse.ArgumentParser(prog="mdslide", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -189,6 +197,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    """Run ``mdslide`` with ``argv`` (default: the command line); returns the exit code.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> main(["paper", "--nx", "6", "--ny", "3", "--steps", "50",  # doctest: +ELLIPSIS
+    ...       "--out", tempfile.mkdtemp()])
+    paper experiment: 6 x 3 blocks, viscosity 0.01, 50 steps of dt = 0.01, seed 0
+    ...
+    0
+    """
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

@@ -575,20 +575,27 @@ class MDShallowLandslider(Component):
 
     def save(self, path):
         """Write the grid's fields and the component's whole state to a netCDF file."""
-        from .state import write_state
+        from .state import _write_state
 
-        write_state(self, path)
+        _write_state(self, path)
 
     @classmethod
     def load(cls, path):
         """A component, on a new grid holding the saved fields, that continues bit for bit."""
-        from .state import read_state
+        from .state import _read_state
 
-        return read_state(cls, path)
+        return _read_state(cls, path)
 
 
 def burst(model, water_rate, n_steps):
-    """One patch's block-model burst: a pure task (model in, advanced model out)."""
+    """One patch's block-model burst: a pure task (model in, advanced model out).
+
+    Examples
+    --------
+    >>> from landlab_mdslide.md import PAPER, BlockModel
+    >>> burst(BlockModel.lattice(4, 3, PAPER), 0.0, 25).step
+    25
+    """
     model.set_water_rate(water_rate)
     model.advance(n_steps)
     return model

@@ -28,6 +28,11 @@ def wet_friction_coefficient(tan_phi, water_m, wet_ratio, wetting_depth_m):
     Paper eq. 3 (corrected, see ``docs/model.md``) on the grid's wetting clock:
     ``mu = mu_s e^(-w/w_ref) + mu_slow (1 - e^(-w/w_ref))`` with ``mu_s = tan(phi)``,
     ``mu_slow = wet_ratio tan(phi)`` and ``w_ref = wetting_depth_m``.
+
+    Examples
+    --------
+    >>> wet_friction_coefficient(0.6, [0.0, 10.0], 0.8, 0.05).round(3).tolist()  # dry, wet
+    [0.6, 0.48]
     """
     decay = np.exp(-np.asarray(water_m) / wetting_depth_m)
     return tan_phi * (wet_ratio + (1.0 - wet_ratio) * decay)
@@ -60,7 +65,16 @@ def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G)
 
 
 def surface_gradient(shape, dx, dy, elevation):
-    """``(dz/dx, dz/dy)`` at nodes by central differences (one-sided at the edges)."""
+    """``(dz/dx, dz/dy)`` at nodes by central differences (one-sided at the edges).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> y, x = np.mgrid[0:3, 0:4] * 10.0
+    >>> dzdx, dzdy = surface_gradient((3, 4), 10.0, 10.0, 0.5 * x - 0.2 * y)
+    >>> round(float(dzdx.mean()), 12), round(float(dzdy.mean()), 12)
+    (0.5, -0.2)
+    """
     dzdy, dzdx = np.gradient(np.asarray(elevation, dtype=float).reshape(shape), dy, dx)
     return dzdx.ravel(), dzdy.ravel()
 
@@ -70,6 +84,16 @@ def label_patches(shape, mask, halo):
 
     Returns flat labels (0 outside every patch) and the number of patches; patches whose
     halos touch are one patch.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> mask = np.zeros((5, 8), bool)
+    >>> mask[1, 1] = mask[3, 6] = True
+    >>> label_patches((5, 8), mask.ravel(), 0)[1], label_patches((5, 8), mask.ravel(), 1)[1]
+    (2, 2)
+    >>> int((label_patches((5, 8), mask.ravel(), 1)[0] > 0).sum())  # two 3 x 3 halos
+    18
     """
     grid_mask = np.asarray(mask, dtype=bool).reshape(shape)
     if halo > 0 and grid_mask.any():
@@ -84,6 +108,15 @@ class PlaneFrame:
 
     A horizontal distance ``h`` downslope is ``h / cos(alpha)`` along the plane; across-slope
     distances are the same on both.
+
+    Examples
+    --------
+    >>> frame = PlaneFrame(0.0, 0.0, 1.0, 0.0, cos_slope=0.5)  # downslope = east, 60 degrees
+    >>> x, y = frame.to_plane(10.0, 3.0)
+    >>> float(x), float(y), round(frame.slope_deg, 6)
+    (20.0, 3.0, 60.0)
+    >>> [float(v) for v in frame.to_map(x, y)]
+    [10.0, 3.0]
     """
 
     origin_x: float
@@ -126,7 +159,13 @@ class PlaneFrame:
 
 
 def node_at(shape, dx, dy, xy_of_lower_left, X, Y):
-    """Node whose cell holds map point ``(X, Y)``; -1 off the grid."""
+    """Node whose cell holds map point ``(X, Y)``; -1 off the grid.
+
+    Examples
+    --------
+    >>> node_at((3, 4), 10.0, 10.0, (0.0, 0.0), [0.0, 14.0, 31.0, 99.0], [0.0, 6.0, 21.0, 0.0])
+    array([ 0,  5, 11, -1])
+    """
     col = np.rint((np.asarray(X) - xy_of_lower_left[0]) / dx).astype(np.int64)
     row = np.rint((np.asarray(Y) - xy_of_lower_left[1]) / dy).astype(np.int64)
     on = (col >= 0) & (col < shape[1]) & (row >= 0) & (row < shape[0])
@@ -138,6 +177,13 @@ def seed_lattice(shape, dx, dy, xy_of_lower_left, frame, nodes, spacing_m):
 
     Returns plane positions ``x, y`` and the node under each block (only blocks over
     ``nodes`` are kept), ordered downslope-major like :meth:`BlockModel.lattice`.
+
+    Examples
+    --------
+    >>> frame = PlaneFrame(0.0, 0.0, 1.0, 0.0, cos_slope=1.0)  # flat: plane = map
+    >>> x, y, under = seed_lattice((3, 3), 10.0, 10.0, (0.0, 0.0), frame, [4], 5.0)
+    >>> x.tolist(), y.tolist(), under.tolist()  # 2 x 2 blocks over the centre cell
+    ([7.5, 7.5, 12.5, 12.5], [7.5, 12.5, 7.5, 12.5], [4, 4, 4, 4])
     """
     nodes = np.asarray(nodes)
     cx = xy_of_lower_left[0] + (nodes % shape[1]) * dx
@@ -159,6 +205,16 @@ def patch_surface(shape, dx, dy, xy_of_lower_left, frame, node_layers, cell_m):
     ``node_layers`` has shape ``(8, n_nodes)`` in the order of
     :data:`~landlab_mdslide.md.surface.LAYERS` (gravity already in the patch's plane basis).
     The raster covers the whole grid; cells outside it are sinks (huge friction, no slope).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> frame = PlaneFrame(10.0, 10.0, 1.0, 0.0, cos_slope=1.0)
+    >>> per_node = [0.6, 0.5, 0.5, 0.4, 2000.0, 4.9, 0.0, 8.5]  # LAYERS, one value each
+    >>> layers = np.tile(np.array(per_node)[:, None], (1, 9))
+    >>> s = patch_surface((3, 3), 10.0, 10.0, (0.0, 0.0), frame, layers, 10.0)
+    >>> s.layers.shape, float(s.layers[0].min()), float(s.layers[0].max())  # sinks around
+    ((8, 5, 5), 0.6, 1000.0)
     """
     x_edges = xy_of_lower_left[0] + np.array([-0.5, shape[1] - 0.5]) * dx
     y_edges = xy_of_lower_left[1] + np.array([-0.5, shape[0] - 0.5]) * dy
@@ -189,6 +245,15 @@ def node_layers(frame, tan_phi, cohesion_pa, slope_tan, down_x, down_y, wet_rati
     expressed in the patch's plane basis, ``g cos(a)`` normal. Nodes flagged ``residual``
     (mapped source areas) have no cohesion and their static friction at the wet dynamic
     value, so they fail where the slope exceeds it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> frame = PlaneFrame(0.0, 0.0, 1.0, 0.0, cos_slope=1.0)
+    >>> layers = node_layers(frame, np.tan(np.radians(30.0)), 2000.0, np.array([0.5, 0.5]),
+    ...                      np.array([1.0, 0.0]), np.array([0.0, 1.0]), 0.8, 0.85)
+    >>> layers.shape, layers[6].round(3).tolist()  # g_y: the second node slopes across
+    ((8, 2), [0.0, 4.386])
     """
     alpha = np.arctan(slope_tan)
     mu_s = np.asarray(tan_phi, dtype=float) * np.ones_like(alpha)

@@ -20,7 +20,14 @@ RETRIES = 3
 
 
 def run_member(params, seed, nx, ny, n_steps, record_every):
-    """One member: ``BlockModel.lattice(nx, ny, params, seed).run(n_steps, record_every)``."""
+    """One member: ``BlockModel.lattice(nx, ny, params, seed).run(n_steps, record_every)``.
+
+    Examples
+    --------
+    >>> from landlab_mdslide.md import PAPER
+    >>> dict(run_member(PAPER, 3, 4, 2, 20, 10).sizes)
+    {'time': 2, 'block': 8}
+    """
     return BlockModel.lattice(nx, ny, params, seed=seed).run(n_steps, record_every=record_every)
 
 
@@ -98,7 +105,16 @@ def run_ensemble(params, seeds, *, nx, ny, n_steps, record_every=1, client=None)
 
 
 def stack_members(members, params, seeds):
-    """Stack member Datasets along ``member``, parameters and seed as coordinates."""
+    """Stack member Datasets along ``member``, parameters and seed as coordinates.
+
+    Examples
+    --------
+    >>> from landlab_mdslide.md import PAPER
+    >>> members = [run_member(PAPER, s, 4, 2, 20, 10) for s in (0, 1)]
+    >>> ens = stack_members(members, [PAPER, PAPER], [0, 1])
+    >>> dict(ens.sizes), ens.seed.values.tolist()
+    ({'member': 2, 'time': 2, 'block': 8}, [0, 1])
+    """
     ens = xr.concat(members, dim="member", coords="minimal", compat="override",
                     combine_attrs="drop_conflicts", join="override")
     coords = {"member": ("member", np.arange(len(members))),

@@ -17,7 +17,21 @@ RECORDED = ("soil__depth", "topographic__elevation", "landslide__factor_of_safet
 
 
 def load_dem(path, soil_depth_m=1.0):
-    """A grid from an ESRI ASCII DEM (``landlab.io.esri_ascii``), nodata nodes closed."""
+    """A grid from an ESRI ASCII DEM (``landlab.io.esri_ascii``), nodata nodes closed.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from landlab import RasterModelGrid
+    >>> from landlab.io import esri_ascii
+    >>> demo = RasterModelGrid((4, 5), xy_spacing=10.0)
+    >>> _ = demo.add_field("topographic__elevation", 0.5 * demo.y_of_node, at="node")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "demo.asc"
+    >>> _ = path.write_text(esri_ascii.dump(demo, name="topographic__elevation"))
+    >>> grid = load_dem(path, soil_depth_m=1.2)
+    >>> grid.shape, float(grid.at_node["soil__depth"].max())
+    ((4, 5), 1.2)
+    """
     from landlab.io import esri_ascii
 
     text = pathlib.Path(path).read_text()
@@ -35,6 +49,14 @@ def run_storm(grid, *, rain_mm_per_hr=25.0, storm_hours=8, dry_hours=2, seed=0,
 
     Returns the component and an :class:`xarray.Dataset` of :data:`RECORDED` fields per hour
     (dims ``time, y, x``; ``time`` in hours since the start of the storm).
+
+    Examples
+    --------
+    >>> from landlab_mdslide.synthetic import hillslope_hollow
+    >>> grid = hillslope_hollow(shape=(12, 8))
+    >>> slider, fields = run_storm(grid, storm_hours=1, dry_hours=1, progress=False)
+    >>> fields.sizes["time"], fields.landslide__factor_of_safety.attrs["units"]
+    (2, '-')
     """
     rain = grid.add_zeros("rainfall__flux", at="node", clobber=True)
     slider = MDShallowLandslider(grid, seed=seed, **component_kwargs)
@@ -68,7 +90,16 @@ def _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours, seed):
 
 
 def summarise(grid, slider, fields):
-    """Failed area, volume moved, first trigger, exported volume: lines of text."""
+    """Failed area, volume moved, first trigger, exported volume: lines of text.
+
+    Examples
+    --------
+    >>> from landlab_mdslide.synthetic import hillslope_hollow
+    >>> grid = hillslope_hollow(shape=(12, 8))
+    >>> slider, fields = run_storm(grid, storm_hours=1, dry_hours=0, progress=False)
+    >>> summarise(grid, slider, fields)[1]
+    'failed area: 0 m2 (0 nodes)'
+    """
     cell = grid.dx * grid.dy
     failed = grid.at_node["landslide__failed"]
     moved_m3 = float(grid.at_node["landslide__erosion"].sum() * cell)
@@ -87,7 +118,19 @@ def summarise(grid, slider, fields):
 
 
 def write_outputs(grid, slider, fields, out):
-    """``fields.nc``, four PNG maps and ``summary.txt`` in folder ``out``."""
+    """``fields.nc``, four PNG maps and ``summary.txt`` in folder ``out``.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from landlab_mdslide.synthetic import hillslope_hollow
+    >>> grid = hillslope_hollow(shape=(12, 8))
+    >>> slider, fields = run_storm(grid, storm_hours=1, dry_hours=0, progress=False)
+    >>> out = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = write_outputs(grid, slider, fields, out)
+    >>> sorted(p.name for p in out.iterdir())[:3]
+    ['displacement.png', 'erosion_deposition.png', 'factor_of_safety.png']
+    """
     import matplotlib
 
     matplotlib.use("Agg")

@@ -63,7 +63,16 @@ def plot_mean_velocity(ds, ax=None, **kwargs):
 
 
 def plot_trigger_times(ds, ax=None):
-    """Map of the blocks' first-motion times at their initial positions (grey: never)."""
+    """Map of the blocks' first-motion times at their initial positions (grey: never).
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from landlab_mdslide.md import BlockModel, Parameters
+    >>> ds = BlockModel.lattice(6, 3, Parameters()).run(10, record_every=10)
+    >>> plot_trigger_times(ds).get_ylabel()
+    'initial cross-slope position [L]'
+    """
     ax = _axes(ax)
     t = ds.trigger_time.values
     never = ~np.isfinite(t)
@@ -105,7 +114,18 @@ def plot_distribution(fit, ax=None, label=None):
 
 
 def plot_inverse_velocity(forecast, t=None, v=None, ax=None):
-    """Inverse velocity, the fitted Voight/Fukuzono curve and the forecast failure time."""
+    """Inverse velocity, the fitted Voight/Fukuzono curve and the forecast failure time.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from landlab_mdslide.analysis import inverse_velocity_forecast
+    >>> t = np.linspace(0.0, 80.0, 50)
+    >>> f = inverse_velocity_forecast(t, 1.0 / (0.02 * (100.0 - t)), alpha=2.0)
+    >>> plot_inverse_velocity(f, t).get_xlabel()
+    'time'
+    """
     ax = _axes(ax)
     if t is not None and v is not None:
         with np.errstate(divide="ignore"):
@@ -121,7 +141,17 @@ def plot_inverse_velocity(forecast, t=None, v=None, ax=None):
 
 
 def plot_trigger_time_vs_slope(params, cohesions, slopes_deg=None, ax=None):
-    """Analytic triggering time of a mean block against slope, one curve per cohesion."""
+    """Analytic triggering time of a mean block against slope, one curve per cohesion.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from landlab_mdslide.md import PAPER
+    >>> ax = plot_trigger_time_vs_slope(PAPER.replace(mu_slow=0.55, mu_dlow=0.56), [0.0, 0.1],
+    ...                                 [30.0, 35.0, 40.0])
+    >>> len(ax.get_lines())
+    2
+    """
     from .analysis import analytic_trigger_time
 
     ax = _axes(ax)

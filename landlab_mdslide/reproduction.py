@@ -37,7 +37,7 @@ PAPER_TABLE2 = {
 
 
 @dataclass
-class Run:
+class _Run:
     """Scalar series of one run (every step) and a few snapshots."""
 
     viscosity: float
@@ -51,7 +51,7 @@ class Run:
     snapshots: dict
 
 
-def run_experiment(viscosity, seed=0, n_steps=N_STEPS, params=PAPER):
+def _run_experiment(viscosity, seed=0, n_steps=N_STEPS, params=PAPER):
     """One paper run, recorded every step in chunks (scalars kept, positions at snapshots)."""
     model = BlockModel.lattice(60, 20, params.replace(viscosity=viscosity), seed=seed)
     parts, snapshots = [], {}
@@ -63,7 +63,7 @@ def run_experiment(viscosity, seed=0, n_steps=N_STEPS, params=PAPER):
                       ds.com_shift.values, rel))
         snapshots[float(ds.time.values[-1])] = ds.isel(time=[-1])
     cols = [np.concatenate(c) for c in zip(*parts, strict=True)]
-    return Run(viscosity, *cols, model=model, snapshots=snapshots)
+    return _Run(viscosity, *cols, model=model, snapshots=snapshots)
 
 
 #: Increments below this fraction of the largest are round-off (e.g. the water weight of
@@ -88,7 +88,7 @@ def _smooth(v, width=101):
     return np.convolve(v, np.ones(width) / width, mode="same")
 
 
-def fukuzono(run):
+def _fukuzono(run):
     """Forecast from the accelerating phase; 'observed' failure = peak of the mean speed."""
     speed = _smooth(run.mean_speed)
     t_obs = float(run.time[int(np.argmax(speed))])
@@ -141,7 +141,7 @@ def _figures(runs, out):
         ax.set_title(f"inter-event times [steps], mu = {run.viscosity}", fontsize="small")
     save(fig, "inter_event_times.png")
 
-    t_obs, window, forecast, _ = fukuzono(runs[2])
+    t_obs, window, forecast, _ = _fukuzono(runs[2])
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
     plot.plot_inverse_velocity(forecast, runs[2].time, _smooth(runs[2].mean_speed), ax=ax)
     ax.axvline(t_obs, color="tab:red", label=f"observed peak t = {t_obs:.1f}")
@@ -218,16 +218,25 @@ def _table2(runs):
 
 def reproduce(out="docs/reproduction", report=None, seed=0):
     """Run the experiments, write the figures into ``out`` and the report (default
-    ``<out>.md``). Returns the report's path."""
+    ``<out>.md``). Returns the report's path.
+
+    Examples
+    --------
+    About 40 s on a laptop; ``tests/test_reproduction.py`` runs it and checks that the
+    committed report is exactly what it writes.
+
+    >>> reproduce("docs/reproduction")  # doctest: +SKIP
+    PosixPath('docs/reproduction.md')
+    """
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     report = pathlib.Path(report) if report else out.with_suffix(".md")
-    runs = [run_experiment(mu, seed=seed) for mu in VISCOSITIES]
-    scaled = [run_experiment(20 * mu, seed=seed, n_steps=6000) for mu in VISCOSITIES]
+    runs = [_run_experiment(mu, seed=seed) for mu in VISCOSITIES]
+    scaled = [_run_experiment(20 * mu, seed=seed, n_steps=6000) for mu in VISCOSITIES]
     _figures(runs, out)
     table1, matrix, _ = _table1(runs)
     table2, fits2 = _table2(runs)
-    t_obs, window, forecast, linear = fukuzono(runs[2])
+    t_obs, window, forecast, linear = _fukuzono(runs[2])
     if forecast.alpha < 1.01:
         voight = (f"Voight's law with α free runs to its bound α → 1 (exponential rather than "
                   f"finite-time acceleration) and gives no meaningful failure time "

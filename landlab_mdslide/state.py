@@ -23,7 +23,7 @@ _PATCH_ARRAYS = ("origin", "volume_m3", "area_m2", "x0_map", "y0_map", "displace
 _FRAME = ("origin_x", "origin_y", "dir_x", "dir_y", "cos_slope")
 
 
-def write_state(component, path):
+def _write_state(component, path):
     grid = component.grid
     fields = {}
     for name in grid.at_node:
@@ -57,7 +57,7 @@ def write_state(component, path):
         ds.to_netcdf(path, group=f"patch_{k}", mode="a", engine="netcdf4")
 
 
-def read_state(cls, path):
+def _read_state(cls, path):
     from .component import _Patch
 
     with xr.open_dataset(path, group="grid", engine="netcdf4") as g:

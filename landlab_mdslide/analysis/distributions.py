@@ -28,17 +28,35 @@ KINDS = ("gaussian", "lognormal", "exponential", "power_law")
 
 
 def gaussian(x, a1, b1, c1):
-    """Paper eq. int6: ``a1 exp(-(x - b1)^2 / c1)`` (``c1 = 2 sigma^2``)."""
+    """Paper eq. int6: ``a1 exp(-(x - b1)^2 / c1)`` (``c1 = 2 sigma^2``).
+
+    Examples
+    --------
+    >>> float(gaussian(25.26, 295.3, 25.26, 3.901))  # the peak is a1
+    295.3
+    """
     return a1 * np.exp(-((x - b1) ** 2) / c1)
 
 
 def exponential(x, a, b):
-    """Paper eq. int7, read as ``a exp(b x)`` (the printed ``a exp(b)`` drops the ``x``)."""
+    """Paper eq. int7, read as ``a exp(b x)`` (the printed ``a exp(b)`` drops the ``x``).
+
+    Examples
+    --------
+    >>> round(float(exponential(10.0, 15.61, -0.168)), 4)
+    2.9093
+    """
     return a * np.exp(b * x)
 
 
 def power_law(x, a, b):
-    """Paper eq. int8: ``a x^b``."""
+    """Paper eq. int8: ``a x^b``.
+
+    Examples
+    --------
+    >>> float(power_law(4.0, 33.28, -1.0))
+    8.32
+    """
     return a * np.power(x, b)
 
 
@@ -76,7 +94,17 @@ def goodness_of_fit(y, y_fit, n_params):
 
 @dataclass(frozen=True)
 class DistributionFit:
-    """A fitted histogram: ``x`` bin centres, ``y`` heights, ``y_fit`` the fitted curve."""
+    """A fitted histogram: ``x`` bin centres, ``y`` heights, ``y_fit`` the fitted curve.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> fit = fit_distribution(np.random.default_rng(1).exponential(2.0, 5000), "exponential")
+    >>> fit.kind, sorted(fit.coefficients), sorted(fit.goodness)
+    ('exponential', ['a', 'b'], ['adj_r2', 'r2', 'rmse', 'sse'])
+    >>> bool(np.allclose(fit.curve(fit.x), fit.y_fit))
+    True
+    """
 
     kind: str
     coefficients: dict
@@ -91,7 +119,15 @@ class DistributionFit:
 
 
 def histogram(samples, kind, bins=None):
-    """Bin centres and heights of the histogram that :func:`fit_distribution` fits."""
+    """Bin centres and heights of the histogram that :func:`fit_distribution` fits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x, y = histogram(np.arange(100.0), "gaussian", bins=4)
+    >>> x.tolist(), y.tolist()
+    ([12.375, 37.125, 61.875, 86.625], [25.0, 25.0, 25.0, 25.0])
+    """
     data = _prepare(samples, kind)
     if kind in ("gaussian", "lognormal"):
         counts, edges = np.histogram(data, bins="auto" if bins is None else bins)

@@ -15,6 +15,11 @@ def voight_inverse_velocity(t, A, t_failure, alpha):
 
     The paper's eq. "fukuzono" prints ``(t_r - 1)`` for ``(t_r - t)`` and fits an
     ``alpha < 1`` that this form does not admit; ``alpha = 2`` is Fukuzono's linear rule.
+
+    Examples
+    --------
+    >>> round(float(voight_inverse_velocity(90.0, 0.01, 100.0, 2.0)), 12)  # A (t_f - t)
+    0.1
     """
     base = np.clip(A * (alpha - 1.0) * (t_failure - np.asarray(t, dtype=float)), 0.0, None)
     return base ** (1.0 / (alpha - 1.0))
@@ -22,7 +27,16 @@ def voight_inverse_velocity(t, A, t_failure, alpha):
 
 @dataclass(frozen=True)
 class Forecast:
-    """A failure-time forecast: ``t_failure`` with its standard error, and the fit."""
+    """A failure-time forecast: ``t_failure`` with its standard error, and the fit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 80.0, 100)
+    >>> f = inverse_velocity_forecast(t, 1 / voight_inverse_velocity(t, 0.02, 100.0, 2.0))
+    >>> round(f.t_failure, 3), round(f.alpha, 3), f.fitted.shape
+    (100.0, 2.0, (100,))
+    """
 
     t_failure: float
     t_failure_sd: float

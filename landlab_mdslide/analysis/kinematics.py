@@ -27,7 +27,16 @@ def mean_moving_speed(ds: xr.Dataset) -> xr.DataArray:
 
 
 def mean_kinetic_energy(ds: xr.Dataset) -> xr.DataArray:
-    """Kinetic energy per block at each record (``kinetic_energy / n_blocks``)."""
+    """Kinetic energy per block at each record (``kinetic_energy / n_blocks``).
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> ds = xr.Dataset({"kinetic_energy": ("time", [0.0, 4.0, 10.0], {"units": "J"})},
+    ...                 coords={"block": [0, 1]})
+    >>> mean_kinetic_energy(ds).values.tolist()
+    [0.0, 2.0, 5.0]
+    """
     out = ds.kinetic_energy / ds.sizes["block"]
     return out.assign_attrs(units=ds.kinetic_energy.attrs.get("units", ""),
                             long_name="mean kinetic energy per block")
@@ -38,6 +47,14 @@ def kinetic_energy_increments(ds: xr.Dataset) -> xr.DataArray:
 
     With ``record_every=1`` these are the paper's per-step increments; their distribution
     (of the absolute, non-zero values) is the paper's Table 1.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> ds = xr.Dataset({"kinetic_energy": ("time", [0.0, 4.0, 10.0], {"units": "J"})},
+    ...                 coords={"block": [0, 1]})
+    >>> kinetic_energy_increments(ds).values.tolist()
+    [2.0, 3.0]
     """
     ke = mean_kinetic_energy(ds)
     out = ke.diff("time")

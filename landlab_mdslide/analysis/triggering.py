@@ -131,7 +131,16 @@ def centre_of_mass_start_time(ds, epsilon):
 
 
 def onset_steps(ds):
-    """Steps at which at least one block started to move (needs ``record_every=1``)."""
+    """Steps at which at least one block started to move (needs ``record_every=1``).
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> ds = xr.Dataset({"n_started": ("time", [0, 2, 0, 0, 1, 3])},
+    ...                 coords={"step": ("time", [1, 2, 3, 4, 5, 6])})
+    >>> onset_steps(ds).tolist()
+    [2, 5, 6]
+    """
     steps = ds.step.values
     if steps.size > 1 and not (np.diff(steps) == 1).all():
         raise ValueError("onsets need a record of every step (run with record_every=1)")
@@ -139,5 +148,14 @@ def onset_steps(ds):
 
 
 def inter_event_times(ds):
-    """Steps between successive onsets of motion (the paper's Table 2 samples)."""
+    """Steps between successive onsets of motion (the paper's Table 2 samples).
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> ds = xr.Dataset({"n_started": ("time", [0, 2, 0, 0, 1, 3])},
+    ...                 coords={"step": ("time", [1, 2, 3, 4, 5, 6])})
+    >>> inter_event_times(ds).tolist()
+    [3, 1]
+    """
     return np.diff(onset_steps(ds))

@@ -28,6 +28,15 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
     n_started, n_stopped, n_broken, x_com, y_com, com_shift``. Every variable has ``units`` and
     ``long_name``; the attributes hold every parameter, the seed, the package version and a
     history line, so ``to_netcdf`` writes a complete record.
+
+    Examples
+    --------
+    :meth:`BlockModel.run` calls it:
+
+    >>> from landlab_mdslide.md import PAPER, BlockModel
+    >>> ds = BlockModel.lattice(3, 2, PAPER).run(10, record_every=5)
+    >>> dict(ds.sizes), ds.x.attrs["units"], ds.kinetic_energy.attrs["units"]
+    ({'time': 2, 'block': 6}, 'L', 'M L2 T-2')
     """
     u = _units(units)
     p = model.params

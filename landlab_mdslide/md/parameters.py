@@ -63,6 +63,16 @@ class Parameters:
         Viscous drag coefficient ``mu`` (force / velocity): the paper's 0.05, 0.01 or 0.
     v_threshold : float
         Speed ``v_d`` below which a block may stick again (length / time).
+
+    Examples
+    --------
+    >>> p = Parameters(viscosity=0.05)
+    >>> p.viscosity, p.dt, round(p.cutoff, 4)
+    (0.05, 0.01, 1.4142)
+    >>> Parameters(mu_slow=0.9)
+    Traceback (most recent call last):
+    ...
+    ValueError: Parameters.mu_slow = 0.9 is invalid: wet static friction must be <= mu_s = 0.8
     """
 
     slope_deg: float = 30.0

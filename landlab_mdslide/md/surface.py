@@ -32,6 +32,16 @@ class Surface:
         Per cell, in the order of :data:`LAYERS`: ``mu_s, mu_slow, mu_d, mu_dlow`` (-),
         cohesion force ``c'`` (force), tangential gravity ``g_x, g_y`` (acceleration, ``x``
         downslope) and normal gravity ``g_normal = g cos(alpha)`` (acceleration).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from landlab_mdslide.md import PAPER
+    >>> surface = Surface.rough_plane(PAPER, (0.0, 9.0, 0.0, 3.0), np.random.default_rng(0))
+    >>> surface.layers.shape, surface.cell
+    ((8, 6, 4), 3.0)
+    >>> bool((surface.layer("mu_slow") <= surface.layer("mu_s")).all())
+    True
     """
 
     x0: float
