@@ -1,0 +1,21 @@
+"""The committed notebooks show their figures when opened (CI executes them with nbmake)."""
+
+import json
+import pathlib
+
+import pytest
+
+NOTEBOOKS = sorted((pathlib.Path(__file__).parents[1] / "notebooks").glob("0*.ipynb"))
+
+
+def test_there_are_four_notebooks():
+    assert [p.stem[:2] for p in NOTEBOOKS] == ["01", "02", "03", "04"]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_is_saved_with_its_figures_and_no_error(path):
+    cells = [c for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"]
+    outputs = [o for c in cells for o in c.get("outputs", [])]
+    assert all(c.get("execution_count") for c in cells), "saved without running every cell"
+    assert any("image/png" in o.get("data", {}) for o in outputs), "no figure saved"
+    assert not any(o.get("output_type") == "error" for o in outputs)
