@@ -296,8 +296,8 @@ class MDShallowLandslider(Component):
             self._seed_sources()
             self._sources_done = True
         self._seed(fs_end < self._opts["seed_fs"])
-        self._advance_patches(rate, self._time_s + dt)
         target = self._time_s + dt
+        self._advance_patches(rate, target)
         self._water_m = water_end
         self._time_s = target
         self._write_back()
@@ -416,24 +416,28 @@ class MDShallowLandslider(Component):
             return
         labels, n = cp.label_patches(self._grid.shape, unstable & seedable,
                                      self._opts["halo_cells"])
+        terrain = self._slope_and_direction()
         for k in range(1, n + 1):
             nodes = np.flatnonzero((labels == k) & seedable)
             if nodes.size:
-                self._make_patch(nodes, residual=None)
+                self._make_patch(nodes, terrain, residual=None)
 
     def _seed_sources(self):
         ids = self._field("mass__wasting_id")
         if ids is None:
             return
         seedable = self._seedable()
+        terrain = self._slope_and_direction()
         for source in np.unique(ids[ids > 0]):
             nodes = np.flatnonzero((ids == source) & seedable)
             if nodes.size:
-                self._make_patch(nodes, residual=np.isin(np.arange(ids.size), nodes))
+                self._make_patch(nodes, terrain,
+                                 residual=np.isin(np.arange(ids.size), nodes))
 
-    def _make_patch(self, nodes, residual):
+    def _make_patch(self, nodes, terrain, residual):
+        """Seed one patch; ``terrain`` is :meth:`_slope_and_direction` of this step."""
         grid, o = self._grid, self._opts
-        slope, down_x, down_y, dzdx, dzdy = self._slope_and_direction()
+        slope, down_x, down_y, dzdx, dzdy = terrain
         frame = cp.PlaneFrame.of_patch(grid.x_of_node, grid.y_of_node, dzdx, dzdy, nodes)
         spacing = min(grid.dx, grid.dy) / o["blocks_per_cell"]
         x, y, under = cp.seed_lattice(grid.shape, grid.dx, grid.dy, grid.xy_of_lower_left,

@@ -106,12 +106,9 @@ def _figures(runs, out):
 
     from . import plot
 
-    figs = {}
-
     def save(fig, name):
         fig.savefig(out / name, dpi=100)
         plt.close(fig)
-        figs[name] = out / name
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True, constrained_layout=True)
     for ax, run in zip(axes, runs, strict=True):
@@ -164,7 +161,6 @@ def _figures(runs, out):
     plot.plot_trigger_time_vs_slope(PAPER.replace(friction_sd=0.0, cohesion_sd=0.0),
                                     [0.0, 0.05, 0.1, 0.2], np.linspace(29.0, 45.0, 65), ax=ax)
     save(fig, "trigger_time_vs_slope.png")
-    return figs
 
 
 def _table1(runs):

@@ -3,6 +3,9 @@ import pytest
 import xarray as xr
 
 from landlab_mdslide.md import BlockModel, Parameters
+from landlab_mdslide.md import _reference as ref
+from landlab_mdslide.md.model import SKIN_FRACTION
+from landlab_mdslide.md.parameters import CUTOFF_TOLERANCE
 
 
 def test_same_seed_gives_identical_dataset():
@@ -95,18 +98,24 @@ def test_too_fast_a_block_is_reported(free_params):
         model.run(10)
 
 
-def test_pair_list_grows_when_blocks_crowd(free_params, rng):
-    # a dense random cloud: more unbonded contacts than the initial list holds
-    n = 300
-    x = rng.uniform(0, 40, n)
-    y = rng.uniform(0, 1.0, n)
-    x.sort()
-    x = np.arange(n) * 0.35 + 0.0 * x
-    y = (np.arange(n) % 3) * 0.4
-    vx = np.where(np.arange(n) < n // 2, 0.5, -0.5)
-    model = BlockModel(x, y, np.ones(n), free_params.replace(stiffness=0.2), vx=vx)
-    model.run(50)
-    assert model._nlist[0] <= model._pairs[0].size
+def test_pair_list_grows_when_blocks_crowd(free_params):
+    # a dense cloud: more unbonded candidate pairs than the initial list (4 n + 16) holds
+    rng = np.random.default_rng(0)
+    x, y = rng.uniform(0, 12, 1500), rng.uniform(0, 12, 1500)
+    keep = np.ones(x.size, bool)
+    for i in range(x.size):  # no two blocks closer than 0.25
+        if keep[i]:
+            keep[(np.hypot(x - x[i], y - y[i]) < 0.25) & (np.arange(x.size) > i)] = False
+    x, y = x[keep], y[keep]
+    model = BlockModel(x, y, np.ones(x.size), free_params)
+    n_pairs = int(model._nlist[0])
+    assert n_pairs > 4 * x.size + 16  # it had to grow
+    bonded = set(zip(model._bonds[0].tolist(), model._bonds[1].tolist(), strict=True))
+    r_list = free_params.cutoff * (1 + CUTOFF_TOLERANCE) + SKIN_FRACTION * free_params.spacing
+    found = {(min(i, j), max(i, j)) for i, j in zip(model._pairs[0][:n_pairs].tolist(),
+                                                    model._pairs[1][:n_pairs].tolist(),
+                                                    strict=True)}
+    assert found == ref.pairs_within(x, y, r_list) - bonded
 
 
 def test_state_roundtrip_through_netcdf_continues_bit_for_bit(tmp_path):

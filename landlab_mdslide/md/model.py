@@ -437,11 +437,14 @@ class BlockModel:
         raise RuntimeError(f"block-model kernel returned unknown status {status}")
 
 
+_BOOKKEEPING = ("_clock", "_counters", "_fparams", "_nlist")
+
+
 def _dims(name, arr):
+    """netCDF dimensions of a state array: per block, per block property, or its own."""
     if arr.ndim == 2:
         return ("block_prop", "block")
-    return (f"{name.lstrip('_')}_dim",) if arr.size != arr.shape[0] or name in (
-        "_clock", "_counters", "_fparams", "_nlist") else ("block",)
+    return (f"{name.lstrip('_')}_dim",) if name in _BOOKKEEPING else ("block",)
 
 
 def _block_array(name, values, n=None, *, positive=False, min_=None, allow_inf=False):
