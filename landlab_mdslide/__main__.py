@@ -1,3 +1,5 @@
+"""Run the ``mdslide`` command as ``python -m landlab_mdslide``."""
+
 import sys
 
 from .cli import main

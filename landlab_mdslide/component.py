@@ -12,17 +12,31 @@ from tqdm.auto import tqdm
 
 from . import coupling as cp
 from . import patches as pt
+from . import soil_water as sw
 from .burst import burst
 from .ledger import SoilLedger
 from .state import read_state, write_state
 from .terrain import valid_nodes
 
-_FLOAT_INPUTS = ("topographic__elevation", "topographic__slope", "soil__depth",
-                 "rainfall__flux", "soil_water_infiltration__depth", "soil__density",
-                 "soil__internal_friction_angle", "soil__mode_total_cohesion")
+_INOUT_FLOATS = ("topographic__elevation", "soil__depth")
+_IN_FLOATS = ("topographic__slope", "rainfall__flux", "soil_water_infiltration__depth",
+              "soil__density", "soil__internal_friction_angle", "soil__mode_total_cohesion",
+              "soil__saturated_hydraulic_conductivity")
 _MM_PER_HR = 1e-3 / 3600.0  # m/s
+_M_PER_DAY = 1.0 / 86400.0  # m/s
 _RELEASES = ("unstable", "sources", "both")
 _RHEOLOGIES = ("voellmy", "coulomb")
+_HYDROLOGIES = ("topmodel", "paper")
+#: Grid fields that, where present, replace a keyword of the same quantity:
+#: field -> (keyword, factor from the field's units to the keyword's).
+_FIELD_FOR_KEYWORD = {
+    "soil__density": ("soil_density", 1.0),
+    "soil__internal_friction_angle": ("friction_angle_deg", 1.0),
+    "soil__mode_total_cohesion": ("cohesion_pa", 1.0),
+    "soil__saturated_hydraulic_conductivity": ("conductivity_m_per_s", _M_PER_DAY),
+}
+#: Elevations that are nodata markers of common DEM formats, not ground.
+_NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
 #: (entrainment, window growth), at least / at most.
 _MIN_ROUND_STEPS, _MAX_ROUND_STEPS = 20, 2000
@@ -54,6 +68,10 @@ class SliderOptions:
     failure_displacement_m: float = 0.5
     md_dt_s: float | None = None
     update_topography: bool = False
+    hydrology: str = "topmodel"
+    porosity: float = sw.POROSITY
+    conductivity_m_per_s: float = sw.CONDUCTIVITY_M_PER_S
+    antecedent_recharge_mm_per_day: float = 0.0
     release: str = "both"
     rheology: str = "voellmy"
     voellmy_mu: float = 0.1
@@ -67,7 +85,8 @@ class SliderOptions:
                   "dynamic_friction_ratio", "wetting_depth_m", "youngs_modulus_pa",
                   "tensile_strength_pa", "damping_per_s", "v_threshold_m_per_s", "seed_fs",
                   "failure_displacement_m", "voellmy_mu", "voellmy_xi_m_per_s2",
-                  "min_soil_depth_m", "contact_damping_ratio")
+                  "min_soil_depth_m", "contact_damping_ratio", "porosity",
+                  "conductivity_m_per_s", "antecedent_recharge_mm_per_day")
         for name in floats:
             object.__setattr__(self, name, _real(name, getattr(self, name)))
         for name in ("blocks_per_cell", "halo_cells"):
@@ -78,19 +97,19 @@ class SliderOptions:
                 raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
             object.__setattr__(self, name, int(value))
         positive = ("soil_density", "wetting_depth_m", "youngs_modulus_pa", "seed_fs",
-                    "failure_displacement_m", "voellmy_xi_m_per_s2")
+                    "failure_displacement_m", "voellmy_xi_m_per_s2", "conductivity_m_per_s")
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
         for name in ("cohesion_pa", "tensile_strength_pa", "damping_per_s",
                      "v_threshold_m_per_s", "voellmy_mu", "min_soil_depth_m",
-                     "contact_damping_ratio"):
+                     "contact_damping_ratio", "antecedent_recharge_mm_per_day"):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
         if not 0 <= self.friction_angle_deg < 90:
             raise ValueError(
                 f"friction_angle_deg must lie in [0, 90), got {self.friction_angle_deg!r}")
-        for name in ("wet_friction_ratio", "dynamic_friction_ratio"):
+        for name in ("wet_friction_ratio", "dynamic_friction_ratio", "porosity"):
             if not 0 < getattr(self, name) <= 1:
                 raise ValueError(f"{name} must lie in (0, 1], got {getattr(self, name)!r}")
         if self.md_dt_s is not None:
@@ -101,6 +120,10 @@ class SliderOptions:
             raise ValueError(f"release must be one of {_RELEASES}, got {self.release!r}")
         if self.rheology not in _RHEOLOGIES:
             raise ValueError(f"rheology must be one of {_RHEOLOGIES}, got {self.rheology!r}")
+        if self.hydrology not in _HYDROLOGIES:
+            raise ValueError(f"hydrology must be one of {_HYDROLOGIES}, got {self.hydrology!r}")
+        for name in ("release", "rheology", "hydrology"):
+            object.__setattr__(self, name, str(getattr(self, name)))
         object.__setattr__(self, "update_topography", bool(self.update_topography))
         object.__setattr__(self, "entrainment", bool(self.entrainment))
 
@@ -117,9 +140,13 @@ def _real(name, value):
 class MDShallowLandslider(Component):
     """Rainfall-triggered shallow landslides as blocks sliding on the slope's tangent plane.
 
-    Each step: wet the soil with rain (``rainfall__flux``) or with the increment of
-    cumulative infiltration (``soil_water_infiltration__depth``); compute the infinite-slope
-    factor of safety with the forces of the block rule; release blocks (``release``) on
+    Each step: wet the soil with rain (``rainfall__flux``, at node or at grid) or with the
+    increment of cumulative infiltration (``soil_water_infiltration__depth``), and let the
+    soil water drain down to the water table and along the flow routing downslope
+    (``hydrology``, :mod:`landlab_mdslide.soil_water`); compute the infinite-slope factor of
+    safety with the forces of the block rule (friction that decays with the water the soil
+    holds now, pore pressure of the water table, cohesion, the water's weight); release
+    blocks (``release``) on
     connected patches of nodes close to failure (8-connectivity, grown by a halo) and on the
     mapped source areas of ``mass__wasting_id``, one block per sub-cell of each node's cell,
     each carrying the soil, water and strength of its node; advance every patch with the
@@ -174,8 +201,37 @@ class MDShallowLandslider(Component):
         Block-model step; default ``0.05 sqrt(rho_min A / E)`` with ``A`` a block's
         horizontal area: stable for every block whatever its depth (its bonds are as thin
         as it is), at most 0.05 s.
-    update_topography : bool
-        Add the soil moved by the slides to ``topographic__elevation`` (default False).
+    update_topography : bool, optional
+        Add the soil moved by the slides to ``topographic__elevation``. Default: True when the
+        grid has ``bedrock__elevation`` (soil models such as ``DepthDependentDiffuser`` rebuild
+        ``soil__depth`` as elevation minus bedrock, and would otherwise put back the soil the
+        slides moved), else False.
+    hydrology : {"topmodel", "paper"}
+        How the soil holds its water. ``"topmodel"`` (default): water drains down to a perched
+        water table (time constant ``n z / K_s``) and flows downslope along Landlab's flow
+        routing as slope-parallel Darcy flow, so hollows, where it converges, are wetter than
+        noses; at steady state the water table is TOPMODEL's ``W = min(1, R a / (T b
+        sin(theta)))``. The pore pressure of the water table lowers the effective normal
+        stress, and friction decays with the water the soil holds now (paper eq. 3), so it
+        recovers as the soil drains. The routing is FlowAccumulator's fields on the grid
+        (``flow__receiver_node``, ``flow__upstream_node_order``, ``drainage_area``, and
+        ``flow__receiver_proportions``) when they are there, else a D8 FlowAccumulator run on
+        a private copy of the grid. The water state of a step's end holds through the step
+        (implicit in time), so trigger times are resolved to the step. ``"paper"``: the
+        paper's reading, absorbed water only accumulates where it falls and blocks absorb it
+        during the step (trigger times resolved to the block-model step).
+    porosity : float
+        Drainable porosity ``n`` (default 0.4; sandy and silty colluvium 0.35-0.5, Freeze
+        and Cherry 1979, Groundwater, table 2.4).
+    conductivity_m_per_s : float
+        Saturated hydraulic conductivity ``K_s`` (m/s) where
+        ``soil__saturated_hydraulic_conductivity`` (m/day) is absent; transmissivity
+        ``T = K_s z``. Default 1e-5 m/s (silty sand 1e-7 to 1e-3 m/s, Freeze and Cherry 1979,
+        table 2.2; Coast Range colluvium 1e-5 to 1e-4 m/s, Montgomery et al. 1997, Water
+        Resour. Res. 33, 91-109).
+    antecedent_recharge_mm_per_day : float
+        The soil starts holding the steady state of this recharge (``hydrology="topmodel"``):
+        the wetness of a wet season before the storm (default 0: dry soil).
     release : {"both", "unstable", "sources"}
         Where blocks come from: the factor-of-safety screen (``"unstable"``), the mapped
         source areas ``mass__wasting_id > 0`` (``"sources"``; released at the first step
@@ -226,7 +282,7 @@ class MDShallowLandslider(Component):
     >>> grid = RasterModelGrid((8, 6), xy_spacing=10.0)
     >>> z = grid.add_field("topographic__elevation", 100 - 0.7 * grid.x_of_node, at="node")
     >>> h = grid.add_ones("soil__depth", at="node")
-    >>> rain = grid.add_full("rainfall__flux", 30.0, at="node")  # mm/hr
+    >>> rain = grid.add_full("rainfall__flux", 60.0, at="node")  # mm/hr
     >>> slider = MDShallowLandslider(grid)
     >>> bool(grid.at_node["landslide__factor_of_safety"][grid.core_nodes].min() > 1)
     True
@@ -284,6 +340,16 @@ class MDShallowLandslider(Component):
             "dtype": float, "intent": "in", "optional": True, "units": "Pa or kg/m-s2",
             "mapping": "node", "doc": "mode of combined root and soil cohesion at node",
         },
+        "soil__saturated_hydraulic_conductivity": {
+            "dtype": float, "intent": "in", "optional": True, "units": "m/day",
+            "mapping": "node",
+            "doc": "mode rate of water transmitted through soil - provided if transmissivity "
+                   "is NOT provided to calculate tranmissivity with soil depth",
+        },
+        "bedrock__elevation": {
+            "dtype": float, "intent": "in", "optional": True, "units": "m",
+            "mapping": "node", "doc": "elevation of the bedrock surface",
+        },
         "mass__wasting_id": {
             "dtype": int, "intent": "in", "optional": True, "units": "-", "mapping": "node",
             "doc": "integer or float id of each mass wasting area is assigned"
@@ -322,6 +388,28 @@ class MDShallowLandslider(Component):
             "dtype": float, "intent": "out", "optional": False, "units": "m",
             "mapping": "node", "doc": "Total deposition of derived sediment",
         },
+        "landslide__cumulative_erosion": {
+            "dtype": float, "intent": "out", "optional": False, "units": "m",
+            "mapping": "node",
+            "doc": "net soil depth removed by landslides since the component was made",
+        },
+        "landslide__cumulative_deposition": {
+            "dtype": float, "intent": "out", "optional": False, "units": "m",
+            "mapping": "node",
+            "doc": "net soil depth deposited by landslides since the component was made",
+        },
+        "soil_water__depth": {
+            "dtype": float, "intent": "out", "optional": False, "units": "m",
+            "mapping": "node",
+            "doc": "depth of water held by the soil per unit horizontal area, unsaturated "
+                   "and saturated zones together",
+        },
+        "soil__relative_wetness": {
+            "dtype": float, "intent": "out", "optional": False, "units": "-",
+            "mapping": "node",
+            "doc": "thickness of the perched water table over the soil depth (TOPMODEL "
+                   "wetness, 0 to 1)",
+        },
     }
 
 
@@ -330,16 +418,32 @@ class MDShallowLandslider(Component):
         wet_friction_ratio=0.8, dynamic_friction_ratio=0.85, wetting_depth_m=0.05,
         youngs_modulus_pa=5e6, tensile_strength_pa=2000.0, damping_per_s=0.1,
         v_threshold_m_per_s=0.01, blocks_per_cell=1, seed_fs=1.3, halo_cells=1,
-        failure_displacement_m=0.5, md_dt_s=None, update_topography=False, release="both",
+        failure_displacement_m=0.5, md_dt_s=None, update_topography=None, release="both",
         rheology="voellmy", voellmy_mu=0.1, voellmy_xi_m_per_s2=500.0, min_soil_depth_m=0.1,
-        entrainment=False, contact_damping_ratio=0.35, seed=None, client=None,
+        entrainment=False, contact_damping_ratio=0.35, hydrology="topmodel",
+        porosity=sw.POROSITY, conductivity_m_per_s=sw.CONDUCTIVITY_M_PER_S,
+        antecedent_recharge_mm_per_day=0.0, seed=None, client=None,
     ):
-        """Check the grid and the options, create the output fields, write the dry FS."""
+        """Check the grid and the options, create the output fields, write the FS.
+
+        The parameters are those of the class (see its docstring).
+        """
         if not isinstance(grid, RasterModelGrid):
             raise ValueError(
                 f"MDShallowLandslider needs a RasterModelGrid, got {type(grid).__name__}")
         options = {k: v for k, v in locals().items()
                    if k not in ("self", "grid", "seed", "client", "__class__")}
+        has_bedrock = "bedrock__elevation" in grid.at_node
+        if update_topography is None:
+            options["update_topography"] = has_bedrock
+        elif has_bedrock and not update_topography:
+            warnings.warn(
+                "MDShallowLandslider: update_topography=False on a grid with "
+                "bedrock__elevation: soil models that rebuild soil__depth from the elevation "
+                "and the bedrock (DepthDependentDiffuser) will put back the soil the slides "
+                "moved. Leave update_topography unset (True with bedrock) to keep "
+                "topographic__elevation = bedrock__elevation + soil__depth.", UserWarning,
+                stacklevel=2)
         self._options = SliderOptions(**options)
         if seed is not None:
             warnings.warn("MDShallowLandslider: `seed` is deprecated and has no effect (the "
@@ -356,16 +460,25 @@ class MDShallowLandslider(Component):
             grid.at_node["landslide__trigger_time"][:] = np.nan
         n = grid.number_of_nodes
         self._time_s = 0.0
-        self._water_m = np.zeros(n)  # absorbed water depth per node
+        self._water_m = np.zeros(n)  # water the soil holds per node (m)
+        self._unsaturated_m = np.zeros(n)  # hydrology="topmodel": its two stores (m)
+        self._saturated_m = np.zeros(n)
+        self._water_balance = sw.WaterBalance()
+        self._routing = None  # sw.Routing, and the elevation it was made on
+        self._routing_elevation = None
         self._ledger = SoilLedger.start(grid.at_node["soil__depth"])
         self._infiltration_last = None
         self._sources_done = False
         self._released = np.zeros(n, dtype=bool)  # mapped sources, released
         self._patches: list[pt.Patch] = []
         self._n_patches_made = 0
+        self._warned: set[str] = set()
         self._md_dt_s = self._stable_md_dt()
         if self._inputs_valid():
+            self._warn_if_fields_override()
+            self._start_antecedent_water()
             self._write_factor_of_safety()
+            self._write_water()
             self._warn_if_dry_unstable()
 
     # ----------------------------------------------------------- properties
@@ -412,20 +525,54 @@ class MDShallowLandslider(Component):
         """Model time (s) since the component was made."""
         return self._time_s
 
+    @property
+    def water_balance(self) -> dict:
+        """Soil water volumes (m3) since the component was made: ``in`` (rain or
+        infiltration on core nodes), ``outflow`` (saturated flow out through the outlets),
+        ``runoff`` (water that found no pore space: saturation excess, and the water of soil
+        that slides took away), and ``stored`` now (``stored_start`` when made). ``stored -
+        stored_start = in - outflow - runoff`` to round-off.
+        """
+        cell = self._grid.dx * self._grid.dy
+        b = self._water_balance
+        core = self._grid.core_nodes
+        return {"in": b.in_m3, "outflow": b.outflow_m3, "runoff": b.runoff_m3,
+                "stored": float(self._water_m[core].sum() * cell),
+                "stored_start": b.stored_start_m3}
+
     # ------------------------------------------------------------------ run
 
     def run_one_step(self, dt):
-        """Advance by ``dt`` seconds (wet, screen, release, slide, entrain, write back)."""
-        if isinstance(dt, bool) or not (isinstance(dt, int | float | np.integer | np.floating)
-                                        and math.isfinite(dt) and dt > 0):
+        """Advance by ``dt`` seconds: wet and drain, screen, release, slide, write back.
+
+        Parameters
+        ----------
+        dt : float
+            Duration of the step (s, > 0); numpy scalars are accepted.
+        """
+        if isinstance(dt, bool | np.bool_) or not (
+                isinstance(dt, int | float | np.integer | np.floating)
+                and math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         dt = float(dt)
         self._check_inputs()  # nothing changes before the inputs are known to be good
-        depth = self._grid.at_node["soil__depth"]
-        self._ledger.take_in(depth, self._grid.dx * self._grid.dy)
+        self._warn_if_fields_override()
         rate = self._water_rate(dt)
-        water_end = self._water_m + rate * dt
+        cell = self._grid.dx * self._grid.dy
+        depth = self._grid.at_node["soil__depth"]
+        self._ledger.take_in(depth, cell)
+        self._infiltration_last = self._infiltration_now()
         o = self._options
+        if o.hydrology == "paper":
+            water_end = self._water_m + rate * dt
+            block_rate = rate
+            core = self._grid.core_nodes
+            self._water_balance.in_m3 += float(rate[core].sum() * dt * cell)
+        else:
+            self._drain(rate, dt, depth)
+            water_end = self._water_m
+            block_rate = np.zeros_like(rate)
+            self._soak_patches()
         if not self._sources_done:
             if o.release in ("sources", "both"):
                 self._release_sources()
@@ -433,11 +580,12 @@ class MDShallowLandslider(Component):
         if o.release in ("unstable", "both"):
             fs_end = self._fs(water_end, self._ledger.base_m)
             self._seed_unstable(fs_end < o.seed_fs)
-        self._advance_patches(rate, self._time_s + dt, dt)
+        self._advance_patches(block_rate, self._time_s + dt, dt)
         self._water_m = water_end
         self._time_s += dt
         self._write_back()
         self._dissolve_rested()
+        self._write_water()
 
     # -------------------------------------------------------------- inputs
 
@@ -452,28 +600,42 @@ class MDShallowLandslider(Component):
         return True
 
     def _check_inputs(self):
-        open_nodes = self._grid.status_at_node != self._grid.BC_NODE_IS_CLOSED
-        for name in _FLOAT_INPUTS:
+        grid = self._grid
+        open_nodes = grid.status_at_node != grid.BC_NODE_IS_CLOSED
+        for name in _INOUT_FLOATS + _IN_FLOATS:
             values = self._field(name)
             if values is None:
                 continue
-            if values.dtype != np.float64:
-                raise FieldError(f"{name} must be float64, got {values.dtype}")
+            if name in _INOUT_FLOATS and values.dtype != np.float64:
+                raise FieldError(f"{name} must be float64 (the component writes it), got "
+                                 f"{values.dtype}: add it with dtype=float")
+            if values.dtype == bool or not np.issubdtype(values.dtype, np.number):
+                raise FieldError(f"{name} must hold numbers, got {values.dtype}")
             # closed nodes (nodata) may hold anything in the elevation: it is never read
             bad = ~np.isfinite(values) & (open_nodes if name == "topographic__elevation"
                                           else True)
             if bad.any():
                 raise ValueError(f"{name} has non-finite values, e.g. {values[bad][0]!r} at "
                                  f"node {int(np.flatnonzero(bad)[0])}")
+        z = grid.at_node["topographic__elevation"]
+        nodata = open_nodes & (np.isin(z, _NODATA_MARKERS) | (z < -1e30))
+        if nodata.any():
+            k = int(np.flatnonzero(nodata)[0])
+            raise ValueError(
+                f"topographic__elevation holds the nodata marker {z[k]!r} at open node {k} "
+                f"({int(nodata.sum())} nodes): close them first, e.g. "
+                f"grid.set_nodata_nodes_to_closed(z, {z[k]!r})")
         rules = {
             "soil__depth": (lambda v: v >= 0, "must be >= 0"),
             "topographic__slope": (lambda v: v >= 0,
                                    "must be a tangent >= 0 (slope below 90 degrees)"),
             "rainfall__flux": (lambda v: v >= 0, "must be >= 0"),
+            "soil_water_infiltration__depth": (lambda v: v >= 0, "must be >= 0"),
             "soil__density": (lambda v: v > 0, "must be > 0"),
             "soil__internal_friction_angle": (lambda v: (v >= 0) & (v < 90),
                                               "must lie in [0, 90) degrees"),
             "soil__mode_total_cohesion": (lambda v: v >= 0, "must be >= 0"),
+            "soil__saturated_hydraulic_conductivity": (lambda v: v > 0, "must be > 0"),
         }
         for name, (ok, rule) in rules.items():
             values = self._field(name)
@@ -483,6 +645,53 @@ class MDShallowLandslider(Component):
             if bad.any():
                 k = int(np.flatnonzero(bad)[0])
                 raise ValueError(f"{name} {rule}: value {values[k]!r} at node {k}")
+        self._check_mass_wasting_id()
+        self._rain_m_per_s()  # where the rain is, and that it is good
+        infiltration = self._field("soil_water_infiltration__depth")
+        if infiltration is not None and self._infiltration_last is not None:
+            fell = infiltration < self._infiltration_last
+            if fell.any():
+                k = int(np.flatnonzero(fell)[0])
+                raise ValueError(
+                    "soil_water_infiltration__depth is cumulative and must not decrease: "
+                    f"{infiltration[k]!r} at node {k} after {self._infiltration_last[k]!r} "
+                    "at the last step")
+
+    def _check_mass_wasting_id(self):
+        ids = self._field("mass__wasting_id")
+        if ids is None:
+            return
+        if ids.dtype == bool or not np.issubdtype(ids.dtype, np.number):
+            raise FieldError(f"mass__wasting_id must hold integer ids, got {ids.dtype}")
+        bad = ~np.isfinite(ids) | (ids < 0) | (ids != np.round(ids))
+        if bad.any():
+            k = int(np.flatnonzero(bad)[0])
+            raise ValueError(f"mass__wasting_id must be whole numbers >= 0 (0: no source), "
+                             f"got {ids[k]!r} at node {k}")
+
+    def _rain_m_per_s(self):
+        """Rain (m/s) per node from ``rainfall__flux`` at node or at grid; None without."""
+        grid = self._grid
+        elsewhere = [at for at in ("link", "patch", "corner", "face", "cell")
+                     if "rainfall__flux" in grid[at]]
+        if elsewhere:
+            raise FieldError(f"rainfall__flux must be at node or at grid, found at "
+                             f"{elsewhere[0]}")
+        at_grid = "rainfall__flux" in grid.at_grid
+        if at_grid and "rainfall__flux" in grid.at_node:
+            if "rainfall__flux at grid" not in self._warned:
+                self._warned.add("rainfall__flux at grid")
+                warnings.warn("MDShallowLandslider: rainfall__flux is both at node and at "
+                              "grid; the node field is used", UserWarning, stacklevel=4)
+            at_grid = False
+        if not at_grid:
+            rain = self._field("rainfall__flux")
+            return None if rain is None else np.asarray(rain, dtype=float) * _MM_PER_HR
+        value = np.asarray(grid.at_grid["rainfall__flux"], dtype=float)
+        if value.size != 1 or not np.isfinite(value).all() or value.ravel()[0] < 0:
+            raise ValueError(f"rainfall__flux at grid must be one finite value >= 0 (mm/hr), "
+                             f"got {grid.at_grid['rainfall__flux']!r}")
+        return np.full(grid.number_of_nodes, float(value.ravel()[0]) * _MM_PER_HR)
 
     def _valid(self):
         """Nodes that count for gradients: not closed, elevation finite."""
@@ -490,20 +699,140 @@ class MDShallowLandslider(Component):
 
     def _node_param(self, name, default):
         values = self._field(name)
-        return np.full(self._grid.number_of_nodes, float(default)) if values is None else values
+        if values is None:
+            return np.full(self._grid.number_of_nodes, float(default))
+        return np.asarray(values, dtype=float)
+
+    def _conductivity(self):
+        """Saturated hydraulic conductivity (m/s) per node."""
+        field = self._field("soil__saturated_hydraulic_conductivity")
+        if field is None:
+            return np.full(self._grid.number_of_nodes, self._options.conductivity_m_per_s)
+        return np.asarray(field, dtype=float) * _M_PER_DAY
+
+    def _warn_if_fields_override(self):
+        """Once per field: a field that replaces a keyword of the same quantity, with
+        values other than the keyword's, is said."""
+        core = self._grid.core_nodes
+        for name, (keyword, factor) in _FIELD_FOR_KEYWORD.items():
+            values = self._field(name)
+            if values is None or name in self._warned:
+                continue
+            keyword_value = getattr(self._options, keyword)
+            field_values = np.asarray(values, dtype=float)[core] * factor
+            if np.allclose(field_values, keyword_value, rtol=1e-12, atol=0.0):
+                continue
+            self._warned.add(name)
+            warnings.warn(
+                f"MDShallowLandslider: the grid field {name} (e.g. {field_values[0]:g} at "
+                f"node {int(core[0])}) is used instead of {keyword}={keyword_value!r}; "
+                f"remove the field to use the keyword", UserWarning, stacklevel=3)
+
+    def _infiltration_now(self):
+        infiltration = self._field("soil_water_infiltration__depth")
+        return None if infiltration is None else np.asarray(infiltration, dtype=float).copy()
 
     def _water_rate(self, dt):
         """Water absorbed per second at each node during this step (m/s)."""
         infiltration = self._field("soil_water_infiltration__depth")
         if infiltration is not None:
-            last = (np.zeros_like(infiltration) if self._infiltration_last is None
+            last = (np.zeros(infiltration.shape) if self._infiltration_last is None
                     else self._infiltration_last)
-            self._infiltration_last = infiltration.copy()
-            return np.maximum(infiltration - last, 0.0) / dt
-        rain = self._field("rainfall__flux")
-        if rain is None:
+            return (np.asarray(infiltration, dtype=float) - last) / dt
+        rain = self._rain_m_per_s()
+        return np.zeros(self._grid.number_of_nodes) if rain is None else rain
+
+    # ----------------------------------------------------------- soil water
+
+    def _routing_now(self):
+        """The flow routing of the saturated flow (FlowAccumulator's fields when the grid
+        has them, else a private D8 one, made again when the elevation changed)."""
+        grid = self._grid
+        names = ("flow__receiver_node", "flow__upstream_node_order", "drainage_area")
+        if all(name in grid.at_node for name in names):
+            return sw.routing_of(grid)
+        valid = self._valid()
+        z = grid.at_node["topographic__elevation"]
+        z = np.where(valid, z, np.max(z[valid]) + 1.0 if valid.any() else 0.0)
+        if self._routing is None or not np.array_equal(z, self._routing_elevation):
+            self._routing = sw.routing_of(grid, elevation=z)
+            self._routing_elevation = z
+        return self._routing
+
+    def _hydraulics(self, depth_m):
+        """Routing, conductivity and outflow coefficient for soil of ``depth_m``."""
+        o, grid = self._options, self._grid
+        routing = self._routing_now()
+        conductivity = self._conductivity()
+        slope = self._slope_and_direction()[0]
+        coefficient = sw.outflow_coefficient_per_s(slope, o.porosity, conductivity, grid.dx,
+                                                   grid.dx * grid.dy) * routing.core
+        return routing, conductivity, coefficient
+
+    def _drain(self, rate_m_per_s, dt, depth_m):
+        """Advance the soil water by ``dt`` (``hydrology="topmodel"``)."""
+        o, grid = self._options, self._grid
+        cell = grid.dx * grid.dy
+        routing, conductivity, coefficient = self._hydraulics(depth_m)
+        u, s, runoff, outflow = sw.drain(
+            self._unsaturated_m, self._saturated_m, rate_m_per_s, dt, depth_m=depth_m,
+            porosity=o.porosity, conductivity_m_per_s=conductivity, routing=routing,
+            coefficient_per_s=coefficient, area_m2=cell)
+        balance = self._water_balance
+        balance.in_m3 += float(rate_m_per_s[routing.core].sum() * dt * cell)
+        balance.outflow_m3 += outflow
+        balance.runoff_m3 += float(runoff[routing.core].sum() * cell)
+        self._unsaturated_m, self._saturated_m = u, s
+        self._water_m = u + s
+
+    def _start_antecedent_water(self):
+        """The steady state of ``antecedent_recharge_mm_per_day`` (TOPMODEL)."""
+        o, grid = self._options, self._grid
+        if o.hydrology == "paper" or o.antecedent_recharge_mm_per_day == 0:
+            return
+        recharge = o.antecedent_recharge_mm_per_day * 1e-3 * _M_PER_DAY
+        depth = np.asarray(grid.at_node["soil__depth"], dtype=float)
+        routing, conductivity, _ = self._hydraulics(depth)
+        slope = self._slope_and_direction()[0]
+        wetness = sw.steady_state_wetness(recharge, routing.drainage_area, grid.dx,
+                                          conductivity * depth, slope)
+        capacity = o.porosity * depth
+        u = np.minimum(recharge * sw.drainage_time_s(depth, o.porosity, conductivity),
+                       capacity)
+        s = np.minimum(wetness * capacity, capacity - u)
+        self._unsaturated_m = np.where(routing.core, u, 0.0)
+        self._saturated_m = np.where(routing.core, s, 0.0)
+        self._water_m = self._unsaturated_m + self._saturated_m
+        self._water_balance.stored_start_m3 = float(self._water_m[routing.core].sum()
+                                                    * grid.dx * grid.dy)
+
+    def _pore_water_m(self, depth_m=None, water_m=None):
+        """Thickness of the perched water table ``h_w = s / n`` (m), at most the soil
+        ``depth_m`` (default ``soil__depth``); 0 where the soil holds no water
+        (``water_m``) and with ``hydrology="paper"``."""
+        if self._options.hydrology == "paper":
             return np.zeros(self._grid.number_of_nodes)
-        return rain * _MM_PER_HR
+        depth = self._grid.at_node["soil__depth"] if depth_m is None else depth_m
+        pore = np.minimum(self._saturated_m / self._options.porosity, depth)
+        return pore if water_m is None else np.where(np.asarray(water_m) > 0, pore, 0.0)
+
+    def _write_water(self):
+        at = self._grid.at_node
+        at["soil_water__depth"][:] = self._water_m
+        depth = at["soil__depth"]
+        wetness = np.zeros(self._grid.number_of_nodes)
+        np.divide(self._pore_water_m(), depth, out=wetness, where=depth > 0)
+        at["soil__relative_wetness"][:] = wetness
+
+    def _soak_patches(self):
+        """Every active patch stands on the ground's friction of now, and its blocks that
+        never moved hold their node's water now (the water table rose or fell)."""
+        if not self._patches:
+            return
+        terrain = self._terrain()
+        for patch in self._patches:
+            pt.grow(patch, terrain, patch.window)
+            pt.soak(patch, self._water_m)
 
     def _stable_md_dt(self):
         o = self._options
@@ -553,7 +882,19 @@ class MDShallowLandslider(Component):
         return cp.factor_of_safety(slope, depth_m, water_m,
                                    self._node_param("soil__density", o.soil_density), mu,
                                    self._node_param("soil__mode_total_cohesion",
-                                                    o.cohesion_pa))
+                                                    o.cohesion_pa),
+                                   pore_water_m=self._pore_water_m(depth_m, water_m))
+
+    def _static_friction_now(self, depth_m):
+        """Static friction of the soil water of now: paper eq. 3 on the water held, times
+        the effective-stress fraction of the water table (``hydrology="topmodel"``)."""
+        o = self._options
+        water = self._water_m
+        mu = cp.wet_friction_coefficient(self._tan_phi(), water, o.wet_friction_ratio,
+                                         o.wetting_depth_m)
+        load = self._node_param("soil__density", o.soil_density) * depth_m + \
+            cp.WATER_DENSITY * water
+        return mu * cp.effective_stress_fraction(load, self._pore_water_m(depth_m, water))
 
     def _write_factor_of_safety(self):
         fs = self._fs(self._water_m, self._grid.at_node["soil__depth"])
@@ -587,6 +928,11 @@ class MDShallowLandslider(Component):
         voellmy = o.voellmy_mu if o.rheology == "voellmy" else None
         mu_s, mu_slow, mu_d, mu_dlow = cp.node_friction(
             self._tan_phi(), slope, o.wet_friction_ratio, o.dynamic_friction_ratio, voellmy)
+        if o.hydrology == "topmodel":
+            # the water state holds through the step: the ground's static friction is that
+            # of now, wetting decay and pore pressure in it, for blocks wet or dry
+            depth = self._grid.at_node["soil__depth"]
+            mu_s = mu_slow = self._static_friction_now(depth)
         cohesion = self._node_param("soil__mode_total_cohesion", o.cohesion_pa) * 1.0
         released = self._released
         # mapped sources have failed: no cohesion, every friction at the wet dynamic value
@@ -826,11 +1172,15 @@ class MDShallowLandslider(Component):
         slide_change = ledger.dissolved_change_m + arrived - left
         if o.update_topography:
             at["topographic__elevation"] += slide_change - ledger.slide_change_m
+        step_change = slide_change - ledger.slide_change_m
         ledger.slide_change_m = slide_change
         at["soil__depth"][:] = new_depth
         ledger.written_m = new_depth.copy()
-        at["landslide__erosion"][:] = np.maximum(-slide_change, 0.0)
-        at["landslide__deposition"][:] = np.maximum(slide_change, 0.0)
+        # over the last step, as BedrockLandslider's; and since the start
+        at["landslide__erosion"][:] = np.maximum(-step_change, 0.0)
+        at["landslide__deposition"][:] = np.maximum(step_change, 0.0)
+        at["landslide__cumulative_erosion"][:] = np.maximum(-slide_change, 0.0)
+        at["landslide__cumulative_deposition"][:] = np.maximum(slide_change, 0.0)
         self._write_factor_of_safety()
 
     def _record_motion(self, patch, blocks):

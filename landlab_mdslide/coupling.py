@@ -38,14 +38,19 @@ def wet_friction_coefficient(tan_phi, water_m, wet_ratio, wetting_depth_m):
     return tan_phi * (wet_ratio + (1.0 - wet_ratio) * decay)
 
 
-def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G):
+def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G,
+                     pore_water_m=0.0):
     """Infinite-slope factor of safety with the forces of the block rule.
 
-    ``FS = (c + rho* g cos^2(a) mu) / (rho* g cos(a) sin(a))`` with ``rho* = rho_s z +
-    rho_w w`` the mass per unit horizontal area of soil (vertical depth ``z``) and absorbed
-    water (depth ``w``). A block of that column is at its threshold exactly when ``FS = 1``:
-    dividing the block rule ``m* g sin(a) >= m* g cos(a) mu + c' `` by the block's plane area
-    gives ``FS <= 1``. ``inf`` where nothing drives (flat ground or no soil).
+    ``FS = (c + (rho* - rho_w h_w) g cos^2(a) mu) / (rho* g cos(a) sin(a))`` with ``rho* =
+    rho_s z + rho_w w`` the mass per unit horizontal area of soil (vertical depth ``z``) and
+    the water it holds (depth ``w``), and ``h_w`` the thickness of a slope-parallel water
+    table whose pore pressure ``rho_w g h_w cos^2(a)`` takes off the normal stress
+    (Montgomery and Dietrich 1994; :func:`effective_stress_fraction`). A block of that column
+    is at its threshold exactly when ``FS = 1``: dividing the block rule ``m* g sin(a) >=
+    m* g cos(a) mu' + c'`` (``mu'`` the friction times the effective-stress fraction) by the
+    block's plane area gives ``FS <= 1``. ``inf`` where nothing drives (flat ground or no
+    soil).
 
     Examples
     --------
@@ -53,14 +58,37 @@ def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G)
     >>> fs = factor_of_safety(np.tan(np.radians(30.0)), 1.0, 0.0, 2000.0, 0.5, 0.0)
     >>> round(float(fs), 6)  # cohesionless: tan(phi) / tan(alpha)
     0.866025
+    >>> wet = factor_of_safety(np.tan(np.radians(30.0)), 1.0, 0.4, 1600.0, 0.5, 0.0,
+    ...                        pore_water_m=1.0)  # saturated: (1600 + 400 - 1000) / 2000
+    >>> round(float(wet / fs), 6)
+    0.5
     """
     alpha = np.arctan(slope_tan)
     load = np.asarray(density * depth_m + WATER_DENSITY * np.asarray(water_m), dtype=float)
+    mu = mu * effective_stress_fraction(load, pore_water_m)
     resisting = cohesion_pa + load * g * np.cos(alpha) ** 2 * mu
     driving = load * g * np.cos(alpha) * np.sin(alpha)
     driving, resisting = np.broadcast_arrays(driving, resisting)
     out = np.full(driving.shape, np.inf)
     np.divide(resisting, driving, out=out, where=driving > 0)
+    return out
+
+
+def effective_stress_fraction(load_kg_per_m2, pore_water_m):
+    """Effective over total normal stress at the base of a column of mass ``load`` per unit
+    horizontal area (kg/m2) with a slope-parallel water table ``pore_water_m`` thick:
+    ``max(rho* - rho_w h_w, 0) / rho*`` (1 where there is no load).
+
+    Examples
+    --------
+    >>> float(effective_stress_fraction(2000.0, 0.5))
+    0.75
+    """
+    load = np.asarray(load_kg_per_m2, dtype=float)
+    effective = np.maximum(load - WATER_DENSITY * np.asarray(pore_water_m), 0.0)
+    load, effective = np.broadcast_arrays(load, effective)
+    out = np.ones(load.shape)
+    np.divide(effective, load, out=out, where=load > 0)
     return out
 
 

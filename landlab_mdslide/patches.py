@@ -367,6 +367,30 @@ def grow(patch, terrain, window):
     patch.model.replace_surface(terrain.surface(patch.frame, window))
 
 
+def soak(patch, water_m):
+    """Blocks of ``patch`` that never moved hold the water of their node now (``water_m``
+    per node, m): a water table that rose or fell under a static patch weighs on it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t, soil, rules = demo_inputs((6, 8))
+    >>> patch = new_patch(t, soil, rules, np.array([18, 19]), 0.0, np.full(48, -0.577),
+    ...                   np.zeros(48), np.zeros(48))
+    >>> soak(patch, np.full(48, 0.1))
+    >>> patch.model.water.tolist()  # 0.1 m of water on 100 m2, kg
+    [10000.0, 10000.0]
+    """
+    from .md import _kernels as K
+
+    model = patch.model
+    still = ~model.moving & ~np.isfinite(model.trigger_time)
+    model.set_water_rate(0.0)
+    base = model._blocks[K.WATER_BASE]
+    base[still] = cp.WATER_DENSITY * np.asarray(water_m)[patch.origin[still]] * \
+        patch.area_m2[still]
+
+
 def merge(host, guest, terrain):
     """Move the blocks of ``guest`` into ``host``'s model (``host``'s plane and clock).
 

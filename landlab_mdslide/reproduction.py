@@ -213,8 +213,9 @@ def _table2(runs):
 
 
 def reproduce(out="docs/reproduction", report=None, seed=0):
-    """Run the experiments, write the figures into ``out`` and the report (default
-    ``<out>.md``). Returns the report's path.
+    """Run the experiments, write the figures into ``out`` and the report.
+
+    The report goes to ``report`` (default ``<out>.md``). Returns the report's path.
 
     Examples
     --------

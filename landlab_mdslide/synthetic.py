@@ -53,6 +53,47 @@ def hillslope_hollow(shape=(40, 24), spacing=10.0, steep_deg=32.0, gentle_deg=12
     return grid
 
 
+def hollow_and_flanks(shape=(26, 21), spacing=10.0, slope_deg=30.0, channel_length_m=100.0,
+                      soil_depth_m=1.0):
+    """Planar flanks and a convergent hollow of one slope, draining to a channel.
+
+    The elevation is ``tan(slope) d`` with ``d`` the distance to a channel, the segment of
+    the middle column from the lower edge up ``channel_length_m``: beside the channel the
+    flanks are planes that drain straight to it (parallel flow), above its head the contours
+    are circles and the flow converges on the head (a hollow). Both have the same slope, so
+    only where the water goes tells them apart. The channel nodes are open (fixed value),
+    the grid's edges closed; the soil is uniform.
+
+    Returns
+    -------
+    RasterModelGrid
+        With ``topographic__elevation`` and ``soil__depth`` at nodes (m).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> grid = hollow_and_flanks()
+    >>> slope = np.hypot(*np.gradient(grid.at_node["topographic__elevation"]
+    ...                               .reshape(grid.shape), 10.0))
+    >>> round(float(np.median(slope)), 3)  # tan(30 degrees)
+    0.577
+    >>> int((grid.status_at_node == grid.BC_NODE_IS_FIXED_VALUE).sum())  # the channel
+    11
+    """
+    grid = RasterModelGrid(shape, xy_spacing=spacing)
+    x, y = grid.x_of_node, grid.y_of_node
+    x_mid = x[(shape[1] // 2)]
+    beside = y <= channel_length_m
+    distance = np.where(beside, np.abs(x - x_mid), np.hypot(x - x_mid, y - channel_length_m))
+    grid.add_field("topographic__elevation", np.tan(np.radians(slope_deg)) * distance,
+                   at="node")
+    grid.add_full("soil__depth", float(soil_depth_m), at="node")
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
+    channel = (np.abs(x - x_mid) < 1e-9 * spacing) & beside
+    grid.status_at_node[channel] = grid.BC_NODE_IS_FIXED_VALUE
+    return grid
+
+
 def ridge_and_valley(shape=(1000, 1000), spacing=10.0, *, regional_slope=0.02,
                      valley_grade=0.1, side_valley_spacing_m=1200.0,
                      side_valley_relief_m=180.0, relief_modulation=0.5,

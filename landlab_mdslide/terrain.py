@@ -97,7 +97,7 @@ def _positive_spacing(name, value):
 
 
 def _valid_mask(valid, rows, cols):
-    """The ``(rows, cols)`` boolean mask of valid nodes (all True for None)."""
+    """Return the ``(rows, cols)`` boolean mask of valid nodes (all True for None)."""
     if valid is None:
         return np.ones((rows, cols), dtype=bool)
     ok = np.asarray(valid)
@@ -110,7 +110,7 @@ def _valid_mask(valid, rows, cols):
 
 
 def _gradient_along_rows(z, ok, spacing):
-    """d z / d(row) of a 2-D array whose invalid entries are already 0 (see ``ok``)."""
+    """Return d z / d(row) of a 2-D array whose invalid entries are already 0 (see ``ok``)."""
     z_pad = np.pad(z, ((1, 1), (0, 0)))
     ok_pad = np.pad(ok, ((1, 1), (0, 0)), constant_values=False)
     above, below = z_pad[2:], z_pad[:-2]
@@ -238,7 +238,7 @@ def _check_thinning(depth_max_m, depth_min_m, slope_min_deg, slope_max_deg):
 
 
 def _read_dem_text(path):
-    """The text of an ESRI ASCII DEM, or ValueError saying why it cannot be read."""
+    """Read the text of an ESRI ASCII DEM; raise ValueError saying why it cannot be read."""
     path = pathlib.Path(path)
     if not path.exists():
         raise ValueError(f"DEM file not found: {path}")

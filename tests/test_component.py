@@ -36,7 +36,7 @@ def soil_volume(grid, slider):
 
 def test_fs_on_a_planar_slope_is_the_closed_form():
     grid = planar()
-    slider = MDShallowLandslider(grid)
+    slider = MDShallowLandslider(grid, hydrology="paper")
     fs = grid.at_node["landslide__factor_of_safety"]
     assert np.allclose(fs, closed_form_fs(35.0, 1.0, 0.0), rtol=1e-12)
     slider.run_one_step(1800.0)  # 10 mm of rain absorbed
@@ -46,7 +46,7 @@ def test_fs_on_a_planar_slope_is_the_closed_form():
 def test_blocks_start_moving_when_fs_crosses_one():
     rain = 20.0
     grid = planar(rain=rain)
-    slider = MDShallowLandslider(grid, update_topography=False)
+    slider = MDShallowLandslider(grid, update_topography=False, hydrology="paper")
     # the absorbed water at which FS = 1, and when the rain brings it
     water = brentq(lambda w: closed_form_fs(35.0, 1.0, w) - 1.0, 0.0, 1.0, xtol=1e-15)
     t_cross = water / (rain * 1e-3 / 3600.0)
@@ -107,7 +107,8 @@ def test_storm_conserves_soil_and_accounts_erosion(storm):
     grid, slider, depth0, z0, volume0, volumes = storm
     assert np.abs(volumes - volume0).max() / volume0 < 1e-9
     change = grid.at_node["soil__depth"] - depth0
-    ero, dep = grid.at_node["landslide__erosion"], grid.at_node["landslide__deposition"]
+    ero = grid.at_node["landslide__cumulative_erosion"]
+    dep = grid.at_node["landslide__cumulative_deposition"]
     assert np.allclose(dep - ero, change, atol=1e-12)
     assert ((ero == 0) | (dep == 0)).all() and ero.max() > 0.1 and dep.max() > 0.1
     # update_topography: the surface moved with the soil
@@ -132,7 +133,7 @@ def test_green_ampt_infiltration_drives_the_wetting():
     grid.add_full("surface_water__depth", 1e-8, at="node")
     infiltration = grid.add_full("soil_water_infiltration__depth", 1e-6, at="node")
     infiltrate = SoilInfiltrationGreenAmpt(grid, hydraulic_conductivity=2e-6)
-    slider = MDShallowLandslider(grid)
+    slider = MDShallowLandslider(grid, hydrology="paper")
     fs = []
     for _ in range(4):
         grid.at_node["surface_water__depth"] += 0.02  # 20 mm of rain this hour
@@ -150,17 +151,18 @@ def test_green_ampt_infiltration_drives_the_wetting():
 
 
 def test_precipitation_component_feeds_the_rain():
+    """PrecipitationDistribution writes rainfall__flux at grid: the component reads it."""
     from landlab.components import PrecipitationDistribution
 
     grid = planar(slope_deg=25.0, rain=0.0)
+    grid.at_node.pop("rainfall__flux")
     storms = PrecipitationDistribution(grid, mean_storm_duration=2.0,
                                        mean_interstorm_duration=6.0, mean_storm_depth=15.0,
                                        total_t=48.0, random_seed=7)
-    slider = MDShallowLandslider(grid)
-    rain = grid.at_node["rainfall__flux"]
+    slider = MDShallowLandslider(grid, hydrology="paper")
     absorbed = 0.0
     for duration_h, intensity_mm_h in storms.yield_storm_interstorm_duration_intensity():
-        rain[:] = intensity_mm_h
+        assert grid.at_grid["rainfall__flux"] == intensity_mm_h
         slider.run_one_step(duration_h * 3600.0)
         absorbed += intensity_mm_h * duration_h * 1e-3
     assert absorbed > 0.005
@@ -242,7 +244,7 @@ def test_mapped_source_area_is_released():
     failed = grid.at_node["landslide__failed"]
     assert failed[source].all() and not failed[~source].any()
     # the released debris runs down the 30 degree plane (Voellmy) and out of its open edge
-    deposited = grid.at_node["landslide__deposition"][~source].sum() * DX * DX
+    deposited = grid.at_node["landslide__cumulative_deposition"][~source].sum() * DX * DX
     assert deposited + slider.exported_volume > 0.5 * 1.0 * DX * DX * source.sum()
 
 
@@ -279,20 +281,21 @@ def test_bad_field_values_are_rejected_and_change_nothing(field, value, error, m
         assert np.array_equal(before[name], after[name], equal_nan=True), name
 
 
-def test_float32_field_is_a_field_error():
+def test_float32_inout_field_is_a_field_error_float32_input_is_read():
     grid = planar()
     grid.add_field("soil__depth", np.ones(grid.number_of_nodes, np.float32), at="node",
                    clobber=True)
     with pytest.raises(FieldError, match="soil__depth"):
         MDShallowLandslider(grid)
-    grid = planar()
-    slider = MDShallowLandslider(grid)
-    grid.at_node["rainfall__flux"] = np.full(grid.number_of_nodes, 5.0, dtype=np.float32)
-    before = _snapshot(grid)
-    with pytest.raises(FieldError, match="rainfall__flux"):
-        slider.run_one_step(60.0)
-    for name, values in before.items():
-        assert np.array_equal(values, grid.at_node[name], equal_nan=True)
+    runs = {}
+    for dtype in (np.float64, np.float32, np.int64):
+        grid = planar()
+        slider = MDShallowLandslider(grid)
+        grid.at_node["rainfall__flux"] = np.full(grid.number_of_nodes, 5.0, dtype=dtype)
+        slider.run_one_step(np.int64(600))
+        runs[dtype] = grid.at_node["landslide__factor_of_safety"].copy()
+    assert np.array_equal(runs[np.float64], runs[np.float32])
+    assert np.array_equal(runs[np.float64], runs[np.int64])
 
 
 @pytest.mark.parametrize(

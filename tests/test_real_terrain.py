@@ -93,14 +93,14 @@ def test_closed_edges_are_walls_nothing_leaves_nothing_lands_on_them():
         slider.run_one_step(10.0)
     closed = grid.status_at_node == grid.BC_NODE_IS_CLOSED
     assert slider.exported_volume == 0.0
-    assert grid.at_node["landslide__deposition"][closed].max() == 0.0
+    assert grid.at_node["landslide__cumulative_deposition"][closed].max() == 0.0
     assert grid.at_node["soil__depth"][closed].tolist() == [1.0] * int(closed.sum())
     assert np.array_equal(grid.at_node["topographic__elevation"][closed], z0[closed])
     assert abs(volume(grid, slider) - v0) < 1e-9 * v0
     # the debris ran down to the lower wall and piled against it
     core = grid.status_at_node == grid.BC_NODE_IS_CORE
     east = core & (grid.node_x == grid.node_x[grid.core_nodes].max())
-    assert grid.at_node["landslide__deposition"][east].max() > 0.5
+    assert grid.at_node["landslide__cumulative_deposition"][east].max() > 0.5
     for patch in slider._patches:
         under = patch.nodes_under(slider._terrain())
         assert not closed[under].any()
@@ -116,7 +116,7 @@ def test_open_edge_is_an_outlet_that_counts_what_leaves():
     assert slider.exported_volume > 0.5 * 16 * DX * DX  # most of the 16 source cells left
     assert abs(volume(grid, slider) - v0) < 1e-9 * v0
     outlet = grid.status_at_node == grid.BC_NODE_IS_FIXED_VALUE
-    assert grid.at_node["landslide__deposition"][outlet].max() == 0.0
+    assert grid.at_node["landslide__cumulative_deposition"][outlet].max() == 0.0
 
 
 def test_nodata_does_not_corrupt_the_gradient_or_the_fs():
@@ -177,7 +177,8 @@ def test_isolated_block_on_heterogeneous_ground_triggers_within_one_md_step():
     rain_mm_h = 20.0
     grid.add_full("rainfall__flux", rain_mm_h, at="node")
     grid.at_node["soil__internal_friction_angle"][core] = 33.0
-    slider = MDShallowLandslider(grid, halo_cells=0, seed_fs=100.0, release="unstable")
+    slider = MDShallowLandslider(grid, halo_cells=0, seed_fs=100.0, release="unstable",
+                                 hydrology="paper")
     fs_of = lambda w: slider._fs(np.full(grid.number_of_nodes, w),  # noqa: E731
                                  grid.at_node["soil__depth"])[core]
     assert fs_of(0.0) > 1.0
@@ -262,7 +263,7 @@ def test_debris_released_on_a_steep_slope_stops_on_a_fan_with_a_real_travel_angl
             break
     assert slider.n_active_patches == 0  # came to rest
     assert slider.exported_volume == 0.0
-    dep = grid.at_node["landslide__deposition"] > 0.01
+    dep = grid.at_node["landslide__cumulative_deposition"] > 0.01
     H = z0[ids > 0].max() - z0[dep].min()
     far = np.flatnonzero(dep)[np.argmax(grid.x_of_node[dep])]
     top = np.flatnonzero(ids > 0)[np.argmax(z0[ids > 0])]
@@ -288,7 +289,7 @@ def test_coulomb_rheology_stops_on_the_slope_voellmy_runs_out():
         slider = MDShallowLandslider(grid, release="sources", rheology=rheology)
         for _ in range(30):
             slider.run_one_step(5.0)
-        dep = grid.at_node["landslide__deposition"] > 0.01
+        dep = grid.at_node["landslide__cumulative_deposition"] > 0.01
         reach[rheology] = grid.x_of_node[dep].max()
     # Coulomb (dynamic friction 0.85 tan 32 = 0.53) slides on 33 degrees but stops a few
     # cells past the break; Voellmy debris runs farther out on the fan
@@ -311,7 +312,7 @@ def test_entrainment_mobilises_the_soil_ahead_and_keeps_the_volume_exact():
         assert abs(volume(grid, slider) - v0) < 1e-9 * v0
     source_m3 = 2.0 * (ids > 0).sum() * DX * DX
     assert slider.entrained_volume > 0.1 * source_m3
-    eroded_outside = grid.at_node["landslide__erosion"][ids == 0].sum() * DX * DX
+    eroded_outside = grid.at_node["landslide__cumulative_erosion"][ids == 0].sum() * DX * DX
     assert eroded_outside > 0
     assert slider.entrained_volume >= eroded_outside - 1e-9
 

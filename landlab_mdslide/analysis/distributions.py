@@ -114,7 +114,7 @@ class DistributionFit:
     y_fit: np.ndarray
 
     def curve(self, x):
-        """The fitted curve at ``x`` (for ``lognormal``: ``x`` is ``log`` of the data)."""
+        """Evaluate the fitted curve at ``x`` (for ``lognormal``: ``x`` is ``log`` of the data)."""
         return _MODELS[self.kind](np.asarray(x, dtype=float), *self.coefficients.values())
 
 

@@ -104,7 +104,7 @@ def _trigger_time_one(mass, cohesion, mu_s, mu_slow, p):
 
 
 def centre_of_mass_start_time(ds, epsilon):
-    """The paper's landslide start time ``T*``: first time the centre of mass moved > epsilon.
+    """Return the paper's landslide start time ``T*``: when the centre of mass moved > epsilon.
 
     Paper eq. int5, ``sum m*_i (x_i(T*) - x_i(0)) / sum m*_i > epsilon`` (the paper divides by
     ``sum m_i``; the centre of mass needs the same weights above and below). Uses the record's
@@ -131,7 +131,7 @@ def centre_of_mass_start_time(ds, epsilon):
 
 
 def onset_steps(ds):
-    """Steps at which at least one block started to move (needs ``record_every=1``).
+    """Return the steps at which at least one block started to move (needs ``record_every=1``).
 
     Examples
     --------
@@ -148,7 +148,7 @@ def onset_steps(ds):
 
 
 def inter_event_times(ds):
-    """Steps between successive onsets of motion (the paper's Table 2 samples).
+    """Return the steps between successive onsets of motion (the paper's Table 2 samples).
 
     Examples
     --------

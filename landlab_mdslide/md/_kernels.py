@@ -62,9 +62,12 @@ _INV_E = math.exp(-1.0)
 
 @njit(cache=True, inline="always")
 def _geom_tuple(g):
-    """The zone lookup as a tuple: values, not memory, so the compiler keeps its mode and
-    coefficients in registers across loops that write arrays (as an array it reloads them
-    and the branch on the mode stays in the loop: 5x slower static blocks)."""
+    """Return the zone lookup as a tuple: values, not memory.
+
+    The compiler then keeps its mode and coefficients in registers across loops that write
+    arrays (as an array it reloads them and the branch on the mode stays in the loop: 5x
+    slower static blocks).
+    """
     return (g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9])
 
 
@@ -167,7 +170,7 @@ def _loaded(fa_x, fa_y, threshold):
 
 @njit(cache=True, inline="always")
 def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
-    """A static block that cannot be loaded whatever its wetting: ``|F_a| < F_s,min + c'``.
+    """Tell whether static block ``i`` holds whatever its wetting: ``|F_a| < F_s,min + c'``.
 
     ``mu_s,eff >= mu_slow``, so the threshold is at least ``m* g cos(alpha) mu_slow + c'``;
     a block below that needs no exponential to know it stays put. Exact: it says yes only
@@ -211,9 +214,11 @@ def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
 
 @njit(cache=True, inline="always")
 def _stop(i, vx, vy, moving, counters, nlist, damped):
-    """Block ``i`` sticks (or stops on an outlet): at rest, counted as stopped. When the last
-    moving block stops, a list rebuild is requested so that its dashpot forces are dropped
-    before a quiet spell freezes the pair forces."""
+    """Stop block ``i`` (it sticks, or stops on an outlet): at rest, counted as stopped.
+
+    When the last moving block stops, a list rebuild is requested so that its dashpot forces
+    are dropped before a quiet spell freezes the pair forces.
+    """
     vx[i] = 0.0
     vy[i] = 0.0
     moving[i] = 0
@@ -470,8 +475,11 @@ def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, ener
 
 @njit(cache=True)
 def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
-    """Per-block constants of the skip's search: Lipschitz bound per step, |g_t|, g_n,
-    mu_slow, |P| and c' (see :func:`next_trigger_step`)."""
+    """Return the per-block constants of the skip's search.
+
+    They are the Lipschitz bound per step, |g_t|, g_n, mu_slow, |P| and c' (see
+    :func:`next_trigger_step`).
+    """
     ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
     g_t = _norm(surf[5, ix, iy], surf[6, ix, iy])
     g_n = surf[7, ix, iy]
@@ -542,7 +550,7 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
 @njit(cache=True)
 def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, blocks, surf, geom, bond_i, bond_j,
           bond_rest, bond_alive, pair_i, pair_j, nlist, fparams, info):
-    """Forces and accelerations of the current state (before the first step)."""
+    """Compute the forces and accelerations of the current state (before the first step)."""
     broken = pair_forces(x, y, fx, fy, blocks[STIFFNESS_SCALE], bond_i, bond_j, bond_rest,
                          bond_alive, pair_i, pair_j, nlist[0], fparams, info)
     if broken < 0:

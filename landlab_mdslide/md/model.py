@@ -169,7 +169,7 @@ class BlockModel:
 
     @classmethod
     def lattice(cls, nx, ny, params, seed=0, quiescent_skip=True, **kwargs):
-        """The paper's regular square lattice: ``nx`` blocks downslope by ``ny`` across.
+        """Build the paper's regular square lattice: ``nx`` blocks downslope by ``ny`` across.
 
         Block ``i`` sits at ``(i // ny, i % ny) * spacing``; masses are drawn from a normal
         law ``(mass_mean, mass_sd)`` truncated to positive values (negative draws are drawn
@@ -261,8 +261,10 @@ class BlockModel:
                                         self._fparams))
 
     def loads(self) -> tuple[np.ndarray, np.ndarray]:
-        """Per block, ``|F_a|`` and the static threshold ``F_s + c'`` now (paper eq.
-        "condition"): a static block starts to move where the first reaches the second.
+        """Return, per block, ``|F_a|`` and the static threshold ``F_s + c'`` now.
+
+        Paper eq. "condition": a static block starts to move where the first reaches the
+        second.
 
         Examples
         --------
@@ -284,7 +286,7 @@ class BlockModel:
                      "_fparams", "_nlist", "_x_ref", "_y_ref")
 
     def state(self) -> xr.Dataset:
-        """The whole model state as a Dataset; :meth:`from_state` continues it bit for bit.
+        """Return the whole model state as a Dataset; :meth:`from_state` continues it exactly.
 
         Examples
         --------
@@ -392,7 +394,7 @@ class BlockModel:
         return self.step - start
 
     def quiet_steps(self, n_max) -> int:
-        """Steps (at most ``n_max``) that pass before any block moves, when all are static.
+        """Count the steps (at most ``n_max``) that pass before any block moves, all static.
 
         0 when a block is moving (or a neighbour-list rebuild is pending). The quiescent skip
         crosses them in one search, so ``advance(quiet_steps(n))`` is cheap.
@@ -628,14 +630,14 @@ _BOOKKEEPING = ("_clock", "_counters", "_fparams", "_nlist")
 
 
 def _dims(name, arr):
-    """netCDF dimensions of a state array: per block, per block property, or its own."""
+    """Return the netCDF dimensions of a state array: per block, per property, or its own."""
     if arr.ndim == 2:
         return ("block_prop", "block")
     return (f"{name.lstrip('_')}_dim",) if name in _BOOKKEEPING else ("block",)
 
 
 def _block_array(name, values, n=None, *, positive=False, min_=None, allow_inf=False):
-    """A float64 copy of per-block ``values`` (a scalar is broadcast to ``n`` blocks)."""
+    """Return a float64 copy of per-block ``values`` (a scalar is broadcast to ``n`` blocks)."""
     arr = np.asarray(values, dtype=np.float64)
     if arr.ndim == 0 and n is not None:
         arr = np.full(n, arr)
@@ -686,8 +688,10 @@ def _close_pairs(x, y, r_max):
 
 
 def _bond_arrays(bi, bj, rest, alive, n):
-    """The kernels' bond arrays ``(bond_i, bond_j, bond_rest, bond_alive, bond_ptr, bond_adj,
-    bond_adj_id)``: the bonds and, per block, its bonded neighbours (CSR)."""
+    """Build the kernels' bond arrays: the bonds and, per block, its bonded neighbours (CSR).
+
+    Returns ``(bond_i, bond_j, bond_rest, bond_alive, bond_ptr, bond_adj, bond_adj_id)``.
+    """
     count = bi.size
     ends = np.concatenate([bi, bj])
     by_end = np.argsort(ends, kind="stable")

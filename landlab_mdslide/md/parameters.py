@@ -126,7 +126,7 @@ class Parameters:
         return self.water_per_step / (self.dt * self.w0)
 
     def replace(self, **changes) -> Parameters:
-        """A copy with ``changes`` applied (validated again)."""
+        """Return a copy with ``changes`` applied (validated again)."""
         return dataclasses.replace(self, **changes)
 
     def to_attrs(self) -> dict[str, float]:

@@ -91,7 +91,7 @@ class Surface:
 
     @classmethod
     def affine(cls, layers, affine_map, bounded=True) -> Surface:
-        """A surface whose zones are found through an affine map of the plane.
+        """Make a surface whose zones are found through an affine map of the plane.
 
         Examples
         --------
@@ -130,7 +130,7 @@ class Surface:
     def rough_plane(
         cls, params: Parameters, bounds: tuple[float, float, float, float], rng
     ) -> Surface:
-        """A plane of constant slope with friction and cohesion random per zone.
+        """Make a plane of constant slope with friction and cohesion random per zone.
 
         Each zone draws ``mu_s, mu_slow, mu_d, mu_dlow`` independently from normal laws
         ``(mean, friction_sd)`` and the cohesion from ``(cohesion_mean, cohesion_sd)``;
