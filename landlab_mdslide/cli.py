@@ -63,17 +63,20 @@ def _paper(args) -> int:
 
 def _run(args) -> int:
     from . import jobs
-    from .synthetic import hillslope_hollow
+    from .synthetic import hollowed_hillslope
 
     if args.dem:
         depth_m = 1.0 if args.soil_depth is None else args.soil_depth
         grid = jobs.load_dem(args.dem, soil_depth_m=depth_m)  # bad file: ValueError
     else:
-        grid = hillslope_hollow()
+        grid = hollowed_hillslope()
         if args.soil_depth is not None:
             grid.at_node["soil__depth"][:] = args.soil_depth
+            grid.at_node["topographic__elevation"][:] = \
+                grid.at_node["bedrock__elevation"] + args.soil_depth
     slider, fields = jobs.run_storm(grid, rain_mm_per_hr=args.rain, storm_hours=args.hours,
-                                    dry_hours=args.dry_hours)
+                                    dry_hours=args.dry_hours,
+                                    antecedent_recharge_mm_per_day=args.antecedent_recharge)
     print("\n".join(jobs.write_outputs(grid, slider, fields, args.out)))
     return 0
 
@@ -155,12 +158,16 @@ def build_parser() -> argparse.ArgumentParser:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="a storm on a synthetic hillslope or your DEM")
-    run.add_argument("--dem", help="ESRI ASCII DEM (default: the built-in hillslope hollow)")
+    run.add_argument("--dem", help="ESRI ASCII DEM (default: the built-in hillslope of "
+                     "hollows, its soil grown by Landlab)")
     run.add_argument("--soil-depth", type=float, default=None,
                      help="uniform soil depth in m (default: the hillslope's own, 1 m on a DEM)")
     run.add_argument("--rain", type=float, default=25.0, help="rain rate, mm/h (default 25)")
     run.add_argument("--hours", type=int, default=8, help="storm duration, h (default 8)")
     run.add_argument("--dry-hours", type=int, default=2, help="dry hours after (default 2)")
+    run.add_argument("--antecedent-recharge", type=float, default=0.3,
+                     help="the soil starts wet with the steady state of this recharge, "
+                          "mm/day (default 0.3, a wet season)")
     run.add_argument("--out", default="mdslide_output", help="output folder")
     run.set_defaults(func=_run)
     paper = sub.add_parser("paper", help="the paper's experiment with the block model alone")

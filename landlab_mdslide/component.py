@@ -63,7 +63,7 @@ class SliderOptions:
     damping_per_s: float = 0.1
     v_threshold_m_per_s: float = 0.01
     blocks_per_cell: int = 1
-    seed_fs: float = 1.3
+    seed_fs: float = 1.0
     halo_cells: int = 1
     failure_displacement_m: float = 0.5
     md_dt_s: float | None = None
@@ -192,7 +192,13 @@ class MDShallowLandslider(Component):
         Blocks per side of a cell: ``n x n`` blocks per cell, spacing ``R = dx / n``
         (default 1: each cell's soil is one block).
     seed_fs : float
-        Nodes whose factor of safety falls below this during a step are seeded (default 1.3).
+        Nodes whose factor of safety falls below this during a step are seeded, with a halo
+        of ``halo_cells`` around them (default 1.0: the nodes that fail by themselves). A
+        larger value also turns ground near failure into blocks, which a slide above then
+        pushes: the 2D blocks cannot override them, so on a long slope close to failure the
+        whole slope is bulldozed as one sheet (on the built-in hillslope ``seed_fs=1.3``
+        fails about 1000 nodes as one sheet against about 200 in 2 to 4 landslides with
+        1.0). Ground that is not seeded is overridden: moving blocks slide over it.
     halo_cells : int
         Cells added around each unstable patch (default 1).
     failure_displacement_m : float
@@ -417,7 +423,7 @@ class MDShallowLandslider(Component):
         self, grid, *, friction_angle_deg=32.0, cohesion_pa=2000.0, soil_density=1800.0,
         wet_friction_ratio=0.8, dynamic_friction_ratio=0.85, wetting_depth_m=0.05,
         youngs_modulus_pa=5e6, tensile_strength_pa=2000.0, damping_per_s=0.1,
-        v_threshold_m_per_s=0.01, blocks_per_cell=1, seed_fs=1.3, halo_cells=1,
+        v_threshold_m_per_s=0.01, blocks_per_cell=1, seed_fs=1.0, halo_cells=1,
         failure_displacement_m=0.5, md_dt_s=None, update_topography=None, release="both",
         rheology="voellmy", voellmy_mu=0.1, voellmy_xi_m_per_s2=500.0, min_soil_depth_m=0.1,
         entrainment=False, contact_damping_ratio=0.35, hydrology="topmodel",
@@ -524,6 +530,11 @@ class MDShallowLandslider(Component):
     def time(self) -> float:
         """Model time (s) since the component was made."""
         return self._time_s
+
+    @property
+    def drainage_area(self) -> np.ndarray:
+        """Drainage area (m2) of each node in the flow routing the soil water follows."""
+        return self._routing_now().drainage_area.copy()
 
     @property
     def water_balance(self) -> dict:

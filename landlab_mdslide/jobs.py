@@ -11,9 +11,11 @@ from tqdm.auto import tqdm
 from .component import MDShallowLandslider
 
 #: Fields recorded every hour in ``fields.nc``.
-RECORDED = ("soil__depth", "topographic__elevation", "landslide__factor_of_safety",
+RECORDED = ("soil__depth", "topographic__elevation", "soil_water__depth",
+            "soil__relative_wetness", "landslide__factor_of_safety",
             "landslide__unstable_mask", "landslide__failed", "landslide__displacement",
-            "landslide__trigger_time", "landslide__erosion", "landslide__deposition")
+            "landslide__trigger_time", "landslide__erosion", "landslide__deposition",
+            "landslide__cumulative_erosion", "landslide__cumulative_deposition")
 
 
 def load_dem(path, soil_depth_m=1.0):
@@ -126,7 +128,12 @@ def _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours):
 
 
 def summarise(grid, slider, fields):
-    """Failed area, volume moved, first trigger, exported volume: lines of text.
+    """Failed area, separate landslides, where the first triggered, volumes: lines of text.
+
+    Landslides are the 8-connected groups of failed nodes. The first trigger is placed by
+    its map position and its drainage area (the flow routing the soil water used), with
+    that area's percentile among the core nodes: a hollow collects far more than the slope
+    around it.
 
     Examples
     --------
@@ -134,22 +141,35 @@ def summarise(grid, slider, fields):
     >>> grid = hillslope_hollow(shape=(12, 8))
     >>> slider, fields = run_storm(grid, storm_hours=1, dry_hours=0, progress=False)
     >>> summarise(grid, slider, fields)[1]
-    'failed area: 0 m2 (0 nodes)'
+    'failed area: 0 m2 (0 nodes) in 0 separate landslides'
     """
+    from scipy import ndimage
+
     cell = grid.dx * grid.dy
-    failed = grid.at_node["landslide__failed"]
-    moved_m3 = float(grid.at_node["landslide__erosion"].sum() * cell)
-    trig = grid.at_node["landslide__trigger_time"]
-    first = f"{np.nanmin(trig) / 3600.0:.2f} h" if np.isfinite(trig).any() else "none"
+    at = grid.at_node
+    failed = at["landslide__failed"]
+    _, n_slides = ndimage.label(failed.reshape(grid.shape), structure=np.ones((3, 3)))
+    moved_m3 = float(at["landslide__cumulative_erosion"].sum() * cell)
+    trig = at["landslide__trigger_time"]
+    if np.isfinite(trig).any():
+        node = int(np.nanargmin(trig))
+        area = slider.drainage_area
+        rank = 100.0 * float(np.mean(area[grid.core_nodes] < area[node]))
+        first = (f"first trigger: {trig[node] / 3600.0:.2f} h at x = {grid.x_of_node[node]:.0f} "
+                 f"m, y = {grid.y_of_node[node]:.0f} m, drainage area {area[node]:.0f} m2 "
+                 f"({rank:.0f}th percentile of the core nodes)")
+    else:
+        first = "first trigger: none"
     return [
         f"grid: {grid.shape[0]} x {grid.shape[1]} nodes of {grid.dx:g} m; "
         f"storm {fields.attrs['rain_mm_per_hr']:g} mm/h for {fields.attrs['storm_hours']} h, "
         f"then dry to {fields.time.values[-1]:g} h",
-        f"failed area: {failed.sum() * cell:.0f} m2 ({int(failed.sum())} nodes)",
+        f"failed area: {failed.sum() * cell:.0f} m2 ({int(failed.sum())} nodes) in "
+        f"{n_slides} separate landslides",
+        first,
         f"soil volume moved: {moved_m3:.1f} m3; exported off the grid: "
-        f"{slider.exported_volume:.1f} m3",
-        f"first trigger: {first}; largest displacement: "
-        f"{grid.at_node['landslide__displacement'].max():.1f} m",
+        f"{slider.exported_volume:.1f} m3; largest displacement: "
+        f"{at['landslide__displacement'].max():.1f} m",
     ]
 
 
@@ -173,22 +193,29 @@ def write_outputs(grid, slider, fields, out):
     import matplotlib.pyplot as plt
     from landlab.plot import imshow_grid
 
+    from .plot import plot_factor_of_safety_map, plot_trigger_time_map
+
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     fields.to_netcdf(out / "fields.nc")
-    trig_h = grid.at_node["landslide__trigger_time"] / 3600.0
-    change = grid.at_node["landslide__deposition"] - grid.at_node["landslide__erosion"]
+    change = grid.at_node["landslide__cumulative_deposition"] - \
+        grid.at_node["landslide__cumulative_erosion"]
+    written = []
+    # trigger time is NaN where nothing triggered, FS inf where nothing drives: the helpers
+    # draw those as their own colours
+    for name, draw in (("factor_of_safety.png", plot_factor_of_safety_map),
+                       ("trigger_time.png", plot_trigger_time_map)):
+        fig, ax = plt.subplots(figsize=(5, 7))
+        draw(grid, ax=ax)
+        fig.savefig(out / name, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        written.append(out / name)
     maps = {
-        "factor_of_safety.png": (np.minimum(grid.at_node["landslide__factor_of_safety"], 3.0),
-                                 "factor of safety (capped at 3)", "RdYlGn", None),
-        "trigger_time.png": (np.ma.masked_invalid(trig_h), "trigger time [h]", "viridis",
-                             None),
         "displacement.png": (grid.at_node["landslide__displacement"], "displacement [m]",
                              "magma_r", None),
         "erosion_deposition.png": (change, "deposition - erosion [m]", "RdBu",
                                    float(np.abs(change).max()) or 1.0),
     }
-    written = []
     for name, (values, label, cmap, limit) in maps.items():
         fig = plt.figure(figsize=(5, 7))
         kwargs = {"vmin": -limit, "vmax": limit} if limit else {}

@@ -88,8 +88,10 @@ def plot_trigger_times(ds, ax=None):
 
 
 def plot_distribution(fit, ax=None, label=None):
-    """A histogram and its fitted law (:func:`~landlab_mdslide.analysis.fit_distribution`)
-    on log-log axes (semi-log x for ``lognormal``, whose ``x`` is already a logarithm).
+    """Plot a histogram and its fitted law on log-log axes.
+
+    The fit comes from :func:`~landlab_mdslide.analysis.fit_distribution`; the axes are
+    semi-log x for ``lognormal``, whose ``x`` is already a logarithm.
 
     Examples
     --------
@@ -164,4 +166,247 @@ def plot_trigger_time_vs_slope(params, cohesions, slopes_deg=None, ax=None):
     ax.set_ylabel("triggering time [steps]")
     ax.set_yscale("log")
     ax.legend(fontsize="small")
+    return ax
+
+
+# ------------------------------------------------------------------------- maps of a grid
+
+#: Colour of the nodes that never triggered (``landslide__trigger_time`` NaN).
+NEVER_TRIGGERED_COLOR = "lightgrey"
+#: Colour of the nodes with an infinite factor of safety (no soil, or flat: nothing drives).
+STABLE_COLOR = "lightsteelblue"
+#: Colour of closed nodes (as :func:`landlab.plot.imshow_grid` draws them) and of no data.
+CLOSED_COLOR = "black"
+_TIME_UNITS = {"s": 1.0, "min": 60.0, "h": 3600.0}
+
+
+def _raster(grid):
+    shape = getattr(grid, "shape", None)
+    if shape is None or len(shape) != 2 or not hasattr(grid, "dx"):
+        raise TypeError(f"maps need a raster grid, got {type(grid).__name__}")
+    return shape
+
+
+def _extent(grid):
+    """Cell-centred pixels: node (r, c) covers its cell, as in ``imshow_grid``."""
+    x0, y0 = grid.xy_of_lower_left
+    rows, cols = grid.shape
+    return (x0 - 0.5 * grid.dx, x0 + (cols - 0.5) * grid.dx,
+            y0 - 0.5 * grid.dy, y0 + (rows - 0.5) * grid.dy)
+
+
+def _closed(grid):
+    return np.asarray(grid.status_at_node == grid.BC_NODE_IS_CLOSED)
+
+
+def _node_image(ax, grid, values, mask, cmap, norm):
+    """Draw ``values`` (a node array) as a masked image.
+
+    ``mask`` is drawn in the colormap's bad colour; the data under the mask are set to a
+    finite fill (0), never NaN or inf.
+    """
+    shown = np.ma.masked_array(np.where(mask, 0.0, values), mask=mask, fill_value=np.nan)
+    return ax.imshow(shown.reshape(grid.shape), origin="lower", extent=_extent(grid),
+                     cmap=cmap, norm=norm, interpolation="nearest")
+
+
+def _overlay(ax, grid, where, color):
+    """``where`` (node mask) painted ``color`` on top (closed nodes, no data)."""
+    from matplotlib.colors import ListedColormap
+
+    cmap = ListedColormap([color]).with_extremes(bad=(0.0, 0.0, 0.0, 0.0))
+    layer = np.ma.masked_array(np.zeros(where.size), mask=~where)
+    return ax.imshow(layer.reshape(grid.shape), origin="lower", extent=_extent(grid),
+                     cmap=cmap, vmin=0.0, vmax=1.0, interpolation="nearest")
+
+
+def _frame(ax, grid, handles):
+    units = getattr(grid, "axis_units", ("-", "-"))
+    if tuple(units) == ("-", "-"):
+        ax.set_xlabel("X")
+        ax.set_ylabel("Y")
+    else:
+        ax.set_xlabel(f"X ({units[1]})")
+        ax.set_ylabel(f"Y ({units[0]})")
+    ax.set_aspect("equal")
+    if handles:
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12),
+                  ncol=min(len(handles), 3), fontsize="small", frameon=False)
+
+
+def _swatch(color, label):
+    from matplotlib.patches import Patch
+
+    return Patch(facecolor=color, edgecolor="0.4", label=label)
+
+
+def plot_trigger_time_map(grid, ax=None, units="h", cmap="viridis"):
+    """Map of ``landslide__trigger_time`` on a raster grid, never-triggered nodes in grey.
+
+    The field is NaN where no block ever moved; drawn raw (e.g. with ``imshow_grid``) such
+    nodes are transparent, and a map where nothing or little triggered looks blank. Here
+    the image holds a masked array: triggered nodes carry their time in ``units``, nodes
+    that never triggered are masked (their data filled with 0, never NaN) and drawn in
+    :data:`NEVER_TRIGGERED_COLOR` (the colormap's bad colour), with the legend entry
+    "never triggered". Closed nodes are drawn :data:`CLOSED_COLOR` on top, as
+    ``imshow_grid`` does. The title says how many of the open nodes triggered, or "no node
+    triggered" (then the map is all grey and has no colorbar).
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        With the node field ``landslide__trigger_time`` (s).
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; default a new figure.
+    units : {"h", "min", "s"}
+        Unit of the colour scale.
+    cmap : str
+        Colormap of the trigger times.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax.images[0]`` is the trigger-time image, ``ax.images[1]`` (if any node is
+        closed) the closed-node overlay.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((4, 5), xy_spacing=10.0)
+    >>> t = grid.add_full("landslide__trigger_time", np.nan, at="node")
+    >>> t[[6, 7]] = [3600.0, 7200.0]
+    >>> ax = plot_trigger_time_map(grid)
+    >>> ax.get_title()
+    'trigger time: 2 of 20 nodes triggered'
+    >>> image = ax.images[0].get_array()
+    >>> float(image.max()), int(image.mask.sum()), float(image.data[0, 0])  # h; 18 never
+    (2.0, 18, 0.0)
+    >>> t[:] = np.nan
+    >>> plot_trigger_time_map(grid).get_title()
+    'trigger time: no node triggered'
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import Normalize
+
+    _raster(grid)
+    if units not in _TIME_UNITS:
+        raise ValueError(f"units must be one of {sorted(_TIME_UNITS)}, got {units!r}")
+    ax = _axes(ax)
+    t = np.asarray(grid.at_node["landslide__trigger_time"], dtype=float) / _TIME_UNITS[units]
+    closed = _closed(grid)
+    triggered = np.isfinite(t) & ~closed
+    never = ~triggered & ~closed
+    cmap = plt.colormaps[cmap].with_extremes(bad=NEVER_TRIGGERED_COLOR)
+    if triggered.any():
+        low, high = float(t[triggered].min()), float(t[triggered].max())
+        if low == high:
+            low, high = low - 0.5, high + 0.5
+    else:
+        low, high = 0.0, 1.0
+    image = _node_image(ax, grid, t, ~triggered, cmap, Normalize(low, high))
+    handles = []
+    if never.any():
+        handles.append(_swatch(NEVER_TRIGGERED_COLOR, "never triggered"))
+    if closed.any():
+        _overlay(ax, grid, closed, CLOSED_COLOR)
+        handles.append(_swatch(CLOSED_COLOR, "closed node"))
+    if triggered.any():
+        plt.colorbar(image, ax=ax, label=f"trigger time [{units}]")
+        ax.set_title(f"trigger time: {int(triggered.sum())} of {int((~closed).sum())} "
+                     "nodes triggered")
+    else:
+        ax.set_title("trigger time: no node triggered")
+    _frame(ax, grid, handles)
+    return ax
+
+
+def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
+    """Map of ``landslide__factor_of_safety`` on a raster grid, diverging about FS = 1.
+
+    The colours diverge at FS = 1 (:class:`matplotlib.colors.TwoSlopeNorm`: red below,
+    blue above); values above ``vmax`` are clipped to it for display and the colorbar's top
+    tick reads ">= vmax". The field is ``inf`` where nothing drives a block (no soil, or
+    flat ground): those nodes are masked in the image (data filled with 0, never inf) and
+    drawn in the colormap's bad colour :data:`STABLE_COLOR`, legend "stable (no soil or
+    flat)". Closed nodes (and NaN, if any) are drawn :data:`CLOSED_COLOR` on top, legend
+    "closed / no data". The FS = 1 contour is drawn in black where the map crosses 1.
+    The title says how many open nodes have FS < 1.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        With the node field ``landslide__factor_of_safety``.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; default a new figure.
+    vmax : float
+        Top of the colour scale (> 1); larger factors of safety are shown as ``vmax``.
+    cmap : str
+        A diverging colormap.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax.images[0]`` is the FS image, ``ax.images[1]`` (if any) the closed/no-data
+        overlay.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((4, 5), xy_spacing=10.0)
+    >>> fs = grid.add_field("landslide__factor_of_safety",
+    ...                     np.linspace(0.5, 5.0, 20), at="node")
+    >>> fs[:2] = np.inf  # no soil
+    >>> ax = plot_factor_of_safety_map(grid)
+    >>> image = ax.images[0].get_array()
+    >>> float(image.max()), int(image.mask.sum())  # clipped at vmax; the two inf masked
+    (3.0, 2)
+    >>> ax.get_title()
+    'factor of safety: 1 of 20 nodes below 1'
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import TwoSlopeNorm
+    from matplotlib.lines import Line2D
+
+    _raster(grid)
+    vmax = float(vmax)
+    if not vmax > 1.0 or not np.isfinite(vmax):
+        raise ValueError(f"vmax must be a finite number > 1, got {vmax!r}")
+    ax = _axes(ax)
+    fs = np.asarray(grid.at_node["landslide__factor_of_safety"], dtype=float)
+    closed = _closed(grid)
+    no_data = closed | np.isnan(fs) | np.isneginf(fs)
+    stable = np.isposinf(fs) & ~no_data
+    shown = ~no_data & ~stable
+    clipped = np.minimum(fs, vmax)
+    vmin = min(0.0, float(fs[shown].min())) if shown.any() else 0.0
+    cmap = plt.colormaps[cmap].with_extremes(bad=STABLE_COLOR)
+    norm = TwoSlopeNorm(vcenter=1.0, vmin=vmin, vmax=vmax)
+    image = _node_image(ax, grid, clipped, ~shown, cmap, norm)
+    handles = []
+    if stable.any():
+        handles.append(_swatch(STABLE_COLOR, "stable (no soil or flat)"))
+    if no_data.any():
+        _overlay(ax, grid, no_data, CLOSED_COLOR)
+        handles.append(_swatch(CLOSED_COLOR, "closed / no data"))
+    values = clipped[shown]
+    if values.size and values.min() < 1.0 < values.max():
+        rows, cols = grid.shape
+        x0, y0 = grid.xy_of_lower_left
+        xs, ys = x0 + np.arange(cols) * grid.dx, y0 + np.arange(rows) * grid.dy
+        ax.contour(xs, ys, np.ma.masked_array(clipped, mask=~shown).reshape(grid.shape),
+                   levels=[1.0], colors="k", linewidths=1.0)
+        handles.append(Line2D([], [], color="k", lw=1.0, label="FS = 1"))
+    bar = plt.colorbar(image, ax=ax, label="factor of safety",
+                       extend="max" if (fs[shown] > vmax).any() else "neither")
+    ticks = [v for v in np.linspace(0.0, vmax, int(round(2 * vmax)) + 1) if vmin <= v < vmax]
+    ticks = sorted({*ticks, 1.0, vmax} if len(ticks) <= 8 else {vmin, 1.0, vmax})
+    bar.set_ticks(ticks)
+    bar.set_ticklabels([f">= {v:g}" if v == vmax else f"{v:g}" for v in ticks])
+    below = int((shown & (fs < 1.0)).sum())
+    ax.set_title(f"factor of safety: {below} of {int((~closed).sum())} nodes below 1")
+    _frame(ax, grid, handles)
     return ax

@@ -35,14 +35,7 @@ def hillslope_hollow(shape=(40, 24), spacing=10.0, steep_deg=32.0, gentle_deg=12
     y = grid.y_of_node
     x = grid.x_of_node
     length = y.max()
-    y_break = 0.4 * length
-    width = 0.1 * length
-    steep, gentle = np.tan(np.radians(steep_deg)), np.tan(np.radians(gentle_deg))
-    # slope varies from gentle to steep across the break: integrate a logistic gradient
-    s = np.linspace(0.0, length, 2001)
-    grad = gentle + (steep - gentle) / (1.0 + np.exp(-(s - y_break) / (0.25 * width)))
-    profile = np.concatenate([[0.0], np.cumsum(0.5 * (grad[1:] + grad[:-1]) * np.diff(s))])
-    z = np.interp(y, s, profile)
+    z = _steep_above_a_break(y, length, 0.4, steep_deg, gentle_deg)
     half = 0.5 * (x.max() - x.min())
     across = (x - x.min() - half) / half  # -1 .. 1
     z += hollow_depth_m * (across**2 - 1.0) * np.clip(y / length, 0.0, 1.0)
@@ -51,6 +44,80 @@ def hillslope_hollow(shape=(40, 24), spacing=10.0, steep_deg=32.0, gentle_deg=12
     grid.add_field("soil__depth", soil, at="node")
     grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
     return grid
+
+
+def hollowed_hillslope(shape=(50, 48), spacing=10.0, *, steep_deg=27.0, gentle_deg=12.0,
+                       n_hollows=3, hollow_relief_m=15.0, soil_years=20000.0,
+                       production_m_per_yr=7.7e-5, production_depth_m=0.5,
+                       transport_velocity_m_per_yr=0.01, transport_depth_m=0.5):
+    """A hillslope of hollows and noses whose soil Landlab grew from bare bedrock.
+
+    The profile is the one of :func:`hillslope_hollow` (``gentle_deg`` below, ``steep_deg``
+    above a smooth break at 35 % of the length); across it ``n_hollows`` hollows alternate
+    with noses, ``hollow_relief_m`` deep at most (each hollow a little shallower or deeper
+    than the next, as the cosine of its position across) and deepening upslope. The soil
+    is then grown for ``soil_years`` from bare bedrock by Landlab's
+    :class:`~landlab.components.ExponentialWeatherer` (soil production ``P0 exp(-h / h*)``,
+    ``P0 = production_m_per_yr``, ``h* = production_depth_m``; Heimsath et al. 1997,
+    Nature 388, 358-361: 77 m/Myr and 0.5 m on the Tennessee Valley hillslopes) and
+    :class:`~landlab.components.DepthDependentDiffuser` (soil flux
+    ``V h0 (1 - exp(-h / h0)) S``, ``V h0`` = 0.005 m2/yr with the defaults; hillslope
+    diffusivities are 0.001 to 0.01 m2/yr, Roering et al. 1999, Water Resour. Res. 35,
+    853-870), in 40 steps. It comes out thin on the noses, thicker on the planar slopes and
+    thickest in the hollows and at the foot, where the diffuser carries it. The lower edge
+    is open (fixed value), the others closed.
+
+    Returns
+    -------
+    RasterModelGrid
+        With ``topographic__elevation``, ``bedrock__elevation`` and ``soil__depth`` at
+        nodes (m); the grid keeps the weatherer's and the diffuser's fields.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> grid = hollowed_hillslope(shape=(30, 24))
+    >>> h = grid.at_node["soil__depth"].reshape(grid.shape)
+    >>> z, rock = (grid.at_node[name] for name in ("topographic__elevation",
+    ...                                            "bedrock__elevation"))
+    >>> bool(np.allclose(z, rock + h.ravel()))
+    True
+    >>> bool(h[20, 4].round(2) > h[20, 8].round(2))  # hollow axis deeper than the nose
+    True
+    """
+    from landlab.components import DepthDependentDiffuser, ExponentialWeatherer
+
+    grid = RasterModelGrid(shape, xy_spacing=spacing)
+    x, y = grid.x_of_node, grid.y_of_node
+    length, width = y.max(), x.max()
+    z = _steep_above_a_break(y, length, 0.35, steep_deg, gentle_deg)
+    relief = hollow_relief_m * (0.75 + 0.25 * np.cos(2 * np.pi * x / width))
+    upslope = np.clip((y - 0.2 * length) / (0.8 * length), 0.0, 1.0) ** 0.7
+    z = z + relief * 0.5 * (1.0 + np.cos(2 * np.pi * n_hollows * x / width)) * upslope
+    grid.add_field("topographic__elevation", z, at="node")
+    grid.add_field("bedrock__elevation", z.copy(), at="node")
+    grid.add_zeros("soil__depth", at="node")
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
+    weatherer = ExponentialWeatherer(grid, soil_production_maximum_rate=production_m_per_yr,
+                                     soil_production_decay_depth=production_depth_m)
+    diffuser = DepthDependentDiffuser(grid, soil_transport_velocity=transport_velocity_m_per_yr,
+                                      soil_transport_decay_depth=transport_depth_m)
+    n_steps = 40
+    for _ in range(n_steps):
+        weatherer.run_one_step()
+        diffuser.run_one_step(soil_years / n_steps)
+    return grid
+
+
+def _steep_above_a_break(y, length, break_fraction, steep_deg, gentle_deg):
+    """Elevation of a profile ``gentle_deg`` below and ``steep_deg`` above a smooth break
+    at ``break_fraction`` of ``length`` (a logistic gradient, integrated)."""
+    y_break, width = break_fraction * length, 0.1 * length
+    steep, gentle = np.tan(np.radians(steep_deg)), np.tan(np.radians(gentle_deg))
+    s = np.linspace(0.0, length, 2001)
+    grad = gentle + (steep - gentle) / (1.0 + np.exp(-(s - y_break) / (0.25 * width)))
+    profile = np.concatenate([[0.0], np.cumsum(0.5 * (grad[1:] + grad[:-1]) * np.diff(s))])
+    return np.interp(y, s, profile)
 
 
 def hollow_and_flanks(shape=(26, 21), spacing=10.0, slope_deg=30.0, channel_length_m=100.0,

@@ -212,7 +212,7 @@ def test_side_by_side_with_landslide_probability():
 def test_save_load_mid_storm_continues_identically(tmp_path):
     def make():
         grid = planar(shape=(8, 6), slope_deg=35.0, rain=30.0)
-        return grid, MDShallowLandslider(grid)
+        return grid, MDShallowLandslider(grid, seed_fs=1.3)  # blocks wait to trigger
 
     grid_a, a = make()
     for _ in range(5):

@@ -249,7 +249,8 @@ def test_depth_dependent_diffuser_loop_conserves_soil():
     assert slider.exported_volume == 0.0
     assert np.allclose(volume, volume[0], rtol=1e-9, atol=0.0)
     scar = grid.at_node["landslide__cumulative_erosion"] > 0.3
-    assert (grid.at_node["soil__depth"][scar] < depth0[scar] - 0.2).all()  # scars stay
+    # the scars stay (the diffuser only begins to fill them)
+    assert grid.at_node["soil__depth"][scar].mean() < depth0[scar].mean() - 0.5
     z = grid.at_node["topographic__elevation"]
     assert np.allclose(z, grid.at_node["bedrock__elevation"] + grid.at_node["soil__depth"],
                        atol=1e-9)

@@ -1,0 +1,285 @@
+"""State files (``MDShallowLandslider.save`` / ``load``): damaged or foreign content fails."""
+
+import math
+import os
+
+import netCDF4
+import numpy as np
+import pytest
+import xarray as xr
+from landlab import RasterModelGrid
+
+from landlab_mdslide import MDShallowLandslider
+from landlab_mdslide import state as st
+
+DX = 10.0
+
+
+def planar(shape, slope_deg=35.0, rain=30.0):
+    """A plane dipping east, 1 m of soil, uniform rain (mm/h)."""
+    grid = RasterModelGrid(shape, xy_spacing=DX)
+    tan = math.tan(math.radians(slope_deg))
+    grid.add_field("topographic__elevation", 500.0 - tan * grid.x_of_node, at="node")
+    grid.add_full("soil__depth", 1.0, at="node")
+    grid.add_full("rainfall__flux", rain, at="node")
+    return grid
+
+
+def mid_storm(shape=(8, 6), steps=2):
+    slider = MDShallowLandslider(planar(shape), seed_fs=1.3)  # blocks wait to trigger
+    for _ in range(steps):
+        slider.run_one_step(1800.0)
+    assert slider.n_active_patches > 0  # saved with blocks waiting to trigger
+    return slider
+
+
+@pytest.fixture(scope="module")
+def saved(tmp_path_factory):
+    """A state file saved mid-storm, its bytes and the component it loads to."""
+    path = tmp_path_factory.mktemp("state") / "mid_storm.nc"
+    mid_storm().save(path)
+    return path, path.read_bytes(), MDShallowLandslider.load(path)
+
+
+@pytest.fixture(scope="module")
+def foreign(tmp_path_factory):
+    """A state file of a larger grid, whose patch stands on nodes beyond the small grid."""
+    path = tmp_path_factory.mktemp("foreign") / "other_grid.nc"
+    mid_storm(shape=(12, 10)).save(path)
+    return path
+
+
+def copy_of(saved, tmp_path, name="copy.nc"):
+    path = tmp_path / name
+    path.write_bytes(saved[1])
+    return path
+
+
+def assert_same_state(a, b, tmp_path=None):
+    """Same grid, fields, bookkeeping and patches; with ``tmp_path``, then also the same
+    file content when both are saved again."""
+    assert a.grid.shape == b.grid.shape and (a.grid.dx, a.grid.dy) == (b.grid.dx, b.grid.dy)
+    assert np.array_equal(a.grid.status_at_node, b.grid.status_at_node)
+    assert set(a.grid.at_node) == set(b.grid.at_node)
+    for name in a.grid.at_node:
+        assert np.array_equal(a.grid.at_node[name], b.grid.at_node[name], equal_nan=True), name
+    assert np.array_equal(a._water_m, b._water_m) and a._time_s == b._time_s
+    assert len(a._patches) == len(b._patches)
+    for p, q in zip(a._patches, b._patches, strict=True):
+        xr.testing.assert_identical(p.model.state(), q.model.state())
+        assert np.array_equal(p.origin, q.origin) and p.window == q.window
+    if tmp_path is None:
+        return
+    a.save(tmp_path / "again_a.nc")
+    b.save(tmp_path / "again_b.nc")
+    assert st.content_digest_of(tmp_path / "again_a.nc") == \
+        st.content_digest_of(tmp_path / "again_b.nc")
+
+
+def flipped(data, offset, length=64, mask=0xFF):
+    out = bytearray(data)
+    for i in range(offset, min(offset + length, len(out))):
+        out[i] ^= mask
+    return bytes(out)
+
+
+# --------------------------------------------------------------------------- round trip
+
+def test_round_trip_continues_bit_for_bit(tmp_path):
+    a = mid_storm(steps=2)
+    b = mid_storm(steps=2)
+    path = tmp_path / "state.nc"
+    b.save(path)
+    assert sorted(os.listdir(tmp_path)) == ["state.nc"]  # no temporary file left behind
+    c = MDShallowLandslider.load(path)
+    c.save(tmp_path / "resaved.nc")  # the loaded component writes the very same content
+    assert st.content_digest_of(tmp_path / "resaved.nc") == st.content_digest_of(path)
+    for _ in range(3):
+        a.run_one_step(1800.0)
+        c.run_one_step(1800.0)
+    for name in a.grid.at_node:
+        assert np.array_equal(a.grid.at_node[name], c.grid.at_node[name], equal_nan=True), name
+    assert a.exported_volume == c.exported_volume
+    assert np.isfinite(c.grid.at_node["landslide__trigger_time"]).any()
+
+
+def test_the_file_carries_its_checksum(saved):
+    path = saved[0]
+    with netCDF4.Dataset(path) as nc:
+        stored = nc.getncattr(st.CHECKSUM_ATTR)
+        assert int(nc.getncattr(st.FORMAT_ATTR)) == st.FORMAT_VERSION
+    assert len(stored) == 64 and st.verify_state_file(path) == stored
+    assert st.content_digest_of(path) == stored
+
+
+# ------------------------------------------------------------------------ flipped bytes
+
+def test_64_flipped_bytes_in_the_middle_fail_to_load(saved, tmp_path):
+    path = tmp_path / "flipped.nc"
+    path.write_bytes(flipped(saved[1], len(saved[1]) // 2))
+    with pytest.raises(ValueError, match="flipped.nc") as err:
+        MDShallowLandslider.load(path)
+    assert "damaged" in str(err.value) or "not a readable" in str(err.value)
+
+
+def test_a_flip_inside_a_field_is_caught_by_the_checksum(saved, tmp_path):
+    # HDF5 checks none of the raw data: without the checksum this file loads, different
+    elevation = saved[2].grid.at_node["topographic__elevation"].astype("<f8").tobytes()
+    start = saved[1].find(elevation)
+    assert start > 0
+    path = tmp_path / "one_bit.nc"
+    path.write_bytes(flipped(saved[1], start + 8 * 20 + 3, length=1, mask=0x01))
+    with pytest.raises(ValueError, match=r"one_bit\.nc is damaged or was modified"):
+        MDShallowLandslider.load(path)
+
+
+@pytest.mark.parametrize(("length", "mask"), [(64, 0xFF), (1, 0x10)])
+def test_flips_anywhere_fail_or_change_nothing(saved, tmp_path, length, mask):
+    data, reference = saved[1], saved[2]
+    outcomes = {"damaged": 0, "unreadable": 0, "unchanged": 0}
+    path = tmp_path / "flipped.nc"
+    start = 61 if length == 1 else 0  # the single-bit sweep looks at other offsets
+    offsets = [*np.linspace(start, len(data) - length, 32).astype(int),
+               *(data.find(values.astype("<f8").tobytes()) + 8 for values in (
+                   reference.grid.at_node["topographic__elevation"],
+                   reference._patches[0].model.x))]  # and inside two arrays for sure
+    for offset in offsets:
+        path.write_bytes(flipped(data, int(offset), length, mask))
+        try:
+            loaded = MDShallowLandslider.load(path)
+        except ValueError as err:  # nothing else may escape
+            assert str(path) in str(err)
+            outcomes["damaged" if "damaged or was modified" in str(err) else "unreadable"] += 1
+        else:  # the flip hit padding that carries no content: the very same state
+            assert st.content_digest_of(path) == st.content_digest_of(saved[0])
+            assert_same_state(loaded, reference)
+            outcomes["unchanged"] += 1
+    assert outcomes["damaged"] >= 2, outcomes  # the flips inside the arrays, at least
+
+
+def test_truncated_file_fails_to_load(saved, tmp_path):
+    path = tmp_path / "truncated.nc"
+    path.write_bytes(saved[1][: len(saved[1]) // 2])
+    with pytest.raises(ValueError, match="truncated.nc is not a readable"):
+        MDShallowLandslider.load(path)
+
+
+# ------------------------------------------------------------------ modified with netCDF4
+
+def _set_value(nc):
+    nc["grid"]["soil__depth"][5] = 0.5
+
+
+def _set_attr(nc):
+    nc["component"].setncattr("time_s", 0.0)
+
+
+def _add_variable(nc):
+    nc["component"].createVariable("extra", "f8", ("node",))[:] = 1.0
+
+
+def _set_patch_value(nc):
+    var = nc["patch_0"]["x"]
+    var[0] = var[0] + 1e-9
+
+
+def _forge_checksum(nc):
+    nc.setncattr(st.CHECKSUM_ATTR, "0" * 64)
+
+
+@pytest.mark.parametrize("modify", [_set_value, _set_attr, _add_variable, _set_patch_value,
+                                    _forge_checksum])
+def test_a_modified_file_fails_the_checksum(saved, tmp_path, modify):
+    path = copy_of(saved, tmp_path)
+    with netCDF4.Dataset(path, "a") as nc:
+        modify(nc)
+    with pytest.raises(ValueError, match=r"copy\.nc is damaged or was modified"):
+        MDShallowLandslider.load(path)
+
+
+def test_the_checksum_covers_variables_it_does_not_know(saved, tmp_path):
+    # a per-node array added to the component group (as new soil-water state will be) is
+    # in the checksum with no change to the checksum code
+    path = copy_of(saved, tmp_path)
+    with netCDF4.Dataset(path, "a") as nc:
+        nc["component"].createVariable("new_store_m", "f8", ("node",))[:] = 0.25
+    st._seal(path)
+    st.verify_state_file(path)
+    assert_same_state(MDShallowLandslider.load(path), saved[2], tmp_path)
+    with netCDF4.Dataset(path, "a") as nc:
+        nc["component"]["new_store_m"][3] = 0.5
+    with pytest.raises(ValueError, match="damaged or was modified"):
+        MDShallowLandslider.load(path)
+
+
+# ------------------------------------------------------------------- foreign or unsound
+
+def _rebuild(path, out, replace):
+    """A copy of state file ``path`` with some groups replaced: ``{group: Dataset}``."""
+    with netCDF4.Dataset(path) as nc:
+        groups = list(nc.groups)
+        root = {name: nc.getncattr(name) for name in nc.ncattrs()}
+    mode = "w"
+    for group in groups:
+        if group in replace:
+            ds = replace[group]
+        else:
+            with xr.open_dataset(path, group=group, engine="netcdf4") as ds:
+                ds = ds.load()
+        ds.to_netcdf(out, group=group, mode=mode, engine="netcdf4")
+        mode = "a"
+    with netCDF4.Dataset(out, "a") as nc:
+        for name, value in root.items():
+            nc.setncattr(name, value)
+    return out
+
+
+def test_a_patch_from_another_grid_fails_before_any_step(saved, foreign, tmp_path):
+    with xr.open_dataset(foreign, group="patch_0", engine="netcdf4") as other:
+        other = other.load()
+    assert other["patch_origin"].values.max() >= saved[2].grid.number_of_nodes
+    path = _rebuild(saved[0], tmp_path / "mixed.nc", {"patch_0": other})
+    with pytest.raises(ValueError, match=r"mixed\.nc is damaged or was modified"):
+        MDShallowLandslider.load(path)
+    # even with a checksum that matches (a writer gone wrong), the layout checks catch it
+    st._seal(path)
+    with pytest.raises(ValueError, match=r"patch_0/patch_origin holds node indices .* "
+                                         r"the grid has 48 nodes"):
+        MDShallowLandslider.load(path)
+
+
+def test_component_arrays_must_fit_the_grid(saved, tmp_path):
+    with xr.open_dataset(saved[0], group="component", engine="netcdf4") as comp:
+        short = comp.load().isel(node=slice(0, -1))
+    path = _rebuild(saved[0], tmp_path / "short.nc", {"component": short})
+    st._seal(path)
+    with pytest.raises(ValueError, match=r"component/\w+ has shape \(47,\).* 48 nodes"):
+        MDShallowLandslider.load(path)
+
+
+def test_a_patch_count_that_does_not_match_its_groups(saved, tmp_path):
+    path = copy_of(saved, tmp_path)
+    with netCDF4.Dataset(path, "a") as nc:
+        nc["component"].setncattr("n_patches", 3)
+    st._seal(path)
+    with pytest.raises(ValueError, match="n_patches = 3"):
+        MDShallowLandslider.load(path)
+
+
+def test_files_that_are_no_state_files(tmp_path, saved):
+    plain = tmp_path / "plain.nc"
+    xr.Dataset({"soil__depth": ("node", np.ones(4))}).to_netcdf(plain, engine="netcdf4")
+    empty = tmp_path / "empty.nc"
+    empty.write_bytes(b"")
+    text = tmp_path / "notes.nc"
+    text.write_text("grid 8 x 6\n")
+    legacy = tmp_path / "legacy.nc"  # the groups, no checksum (as saved before it had one)
+    st._write_groups(saved[2], legacy)
+    for path, match in ((plain, "no groups 'grid' and 'component'"), (empty, "empty"),
+                        (text, "netCDF/HDF5 cannot read it"), (legacy, "no checksum"),
+                        (tmp_path, "directory")):
+        with pytest.raises(ValueError, match=match) as err:
+            MDShallowLandslider.load(path)
+        assert str(path) in str(err.value)
+    with pytest.raises(FileNotFoundError, match="missing.nc"):
+        MDShallowLandslider.load(tmp_path / "missing.nc")
