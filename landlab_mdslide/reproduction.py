@@ -235,10 +235,10 @@ def reproduce(out="docs/reproduction", report=None, seed=0):
     table2, fits2 = _table2(runs)
     t_obs, window, forecast, linear = _fukuzono(runs[2])
     if forecast.alpha < 1.01:
-        voight = (f"Voight's law with α free runs to its bound α → 1 (exponential rather than "
-                  f"finite-time acceleration) and gives no meaningful failure time "
-                  f"(the fitted t_f, far beyond the run, is not reported: it depends on the "
-                  f"optimiser's path, and so on the numpy and scipy versions)")
+        voight = ("Voight's law with α free runs to its bound α → 1 (exponential rather than "
+                  "finite-time acceleration) and gives no meaningful failure time "
+                  "(the fitted t_f, far beyond the run, is not reported: it depends on the "
+                  "optimiser's path, and so on the numpy and scipy versions)")
     else:
         voight = (f"Voight's law with α free forecasts t_f = {forecast.t_failure:.1f} ± "
                   f"{forecast.t_failure_sd:.1f} with α = {forecast.alpha:.2f} "

@@ -35,10 +35,10 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import asdict
 import os
 import pathlib
 import warnings
+from dataclasses import asdict
 
 import netCDF4
 import numpy as np
