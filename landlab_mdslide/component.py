@@ -626,16 +626,18 @@ class MDShallowLandslider(Component):
             bad = ~np.isfinite(values) & (open_nodes if name == "topographic__elevation"
                                           else True)
             if bad.any():
-                raise ValueError(f"{name} has non-finite values, e.g. {values[bad][0]!r} at "
-                                 f"node {int(np.flatnonzero(bad)[0])}")
+                raise ValueError(f"{name} has non-finite values, e.g. "
+                                 f"{values[bad][0].item()!r} at node "
+                                 f"{int(np.flatnonzero(bad)[0])}")
         z = grid.at_node["topographic__elevation"]
         nodata = open_nodes & (np.isin(z, _NODATA_MARKERS) | (z < -1e30))
         if nodata.any():
             k = int(np.flatnonzero(nodata)[0])
             raise ValueError(
-                f"topographic__elevation holds the nodata marker {z[k]!r} at open node {k} "
+                f"topographic__elevation holds the nodata marker {z[k].item()!r} at open "
+                f"node {k} "
                 f"({int(nodata.sum())} nodes): close them first, e.g. "
-                f"grid.set_nodata_nodes_to_closed(z, {z[k]!r})")
+                f"grid.set_nodata_nodes_to_closed(z, {z[k].item()!r})")
         rules = {
             "soil__depth": (lambda v: v >= 0, "must be >= 0"),
             "topographic__slope": (lambda v: v >= 0,
@@ -655,7 +657,7 @@ class MDShallowLandslider(Component):
             bad = ~ok(values)
             if bad.any():
                 k = int(np.flatnonzero(bad)[0])
-                raise ValueError(f"{name} {rule}: value {values[k]!r} at node {k}")
+                raise ValueError(f"{name} {rule}: value {values[k].item()!r} at node {k}")
         self._check_mass_wasting_id()
         self._rain_m_per_s()  # where the rain is, and that it is good
         infiltration = self._field("soil_water_infiltration__depth")
@@ -665,7 +667,8 @@ class MDShallowLandslider(Component):
                 k = int(np.flatnonzero(fell)[0])
                 raise ValueError(
                     "soil_water_infiltration__depth is cumulative and must not decrease: "
-                    f"{infiltration[k]!r} at node {k} after {self._infiltration_last[k]!r} "
+                    f"{infiltration[k].item()!r} at node {k} after "
+                    f"{self._infiltration_last[k].item()!r} "
                     "at the last step")
 
     def _check_mass_wasting_id(self):
@@ -678,7 +681,7 @@ class MDShallowLandslider(Component):
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
             raise ValueError(f"mass__wasting_id must be whole numbers >= 0 (0: no source), "
-                             f"got {ids[k]!r} at node {k}")
+                             f"got {ids[k].item()!r} at node {k}")
 
     def _rain_m_per_s(self):
         """Rain (m/s) per node from ``rainfall__flux`` at node or at grid; None without."""

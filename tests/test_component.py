@@ -263,15 +263,27 @@ def _snapshot(grid):
         ("topographic__slope", np.inf, ValueError, "topographic__slope"),
         ("rainfall__flux", -3.0, ValueError, "rainfall__flux must be >= 0"),
         ("soil__internal_friction_angle", 95.0, ValueError, "soil__internal_friction_angle"),
+        ("topographic__elevation", -9999.0, ValueError, "nodata marker -9999.0 at open node"),
+        ("topographic__elevation", -3.4028234663852886e38, ValueError, "nodata marker"),
+        ("mass__wasting_id", np.nan, ValueError, "mass__wasting_id must be whole numbers"),
+        ("mass__wasting_id", -1.0, ValueError, "mass__wasting_id must be whole numbers"),
+        ("mass__wasting_id", 1.5, ValueError, "mass__wasting_id must be whole numbers"),
+        ("soil_water_infiltration__depth", 0.0, ValueError, "must not decrease"),
+        ("soil_water_infiltration__depth", -0.1, ValueError, "must be >= 0"),
+        ("soil__saturated_hydraulic_conductivity", 0.0, ValueError, "must be > 0"),
     ],
 )
 def test_bad_field_values_are_rejected_and_change_nothing(field, value, error, match):
     grid = planar()
-    if field not in grid.at_node:
+    if field == "mass__wasting_id":
+        grid.add_zeros(field, at="node", dtype=int)
+    elif field not in grid.at_node:
         grid.add_full(field, 0.5, at="node")
     slider = MDShallowLandslider(grid)
     slider.run_one_step(600.0)
-    grid.at_node[field][7] = value
+    if field == "mass__wasting_id" and value != int(value if np.isfinite(value) else 0):
+        grid.at_node[field] = grid.at_node[field].astype(float)  # float ids, after the start
+    grid.at_node[field][7] = value  # an open (core) node
     before = _snapshot(grid)
     with pytest.raises(error, match=match):
         slider.run_one_step(600.0)
@@ -279,6 +291,35 @@ def test_bad_field_values_are_rejected_and_change_nothing(field, value, error, m
     assert before.keys() == after.keys()
     for name in before:
         assert np.array_equal(before[name], after[name], equal_nan=True), name
+
+
+@pytest.mark.parametrize("at", ["link", "cell"])
+def test_rain_at_another_location_is_an_error(at):
+    grid = planar(rain=0.0)
+    grid.at_node.pop("rainfall__flux")
+    slider = MDShallowLandslider(grid)
+    grid.add_ones("rainfall__flux", at=at)
+    before = _snapshot(grid)
+    with pytest.raises(FieldError, match=f"rainfall__flux must be at node or at grid.*{at}"):
+        slider.run_one_step(60.0)
+    for name, values in before.items():
+        assert np.array_equal(values, grid.at_node[name], equal_nan=True), name
+
+
+def test_rain_at_grid_is_read_and_a_bad_one_rejected():
+    results = []
+    for where in ("node", "grid"):
+        grid = planar(rain=0.0)
+        grid.at_node.pop("rainfall__flux")
+        slider = MDShallowLandslider(grid)
+        grid.add_field("rainfall__flux", 20.0 if where == "grid" else
+                       np.full(grid.number_of_nodes, 20.0), at=where)
+        slider.run_one_step(3600.0)
+        results.append(grid.at_node["soil_water__depth"].copy())
+    assert np.array_equal(*results) and results[0].max() > 0.0
+    grid.at_grid["rainfall__flux"] = -1.0
+    with pytest.raises(ValueError, match="rainfall__flux at grid"):
+        slider.run_one_step(60.0)
 
 
 def test_float32_inout_field_is_a_field_error_float32_input_is_read():
