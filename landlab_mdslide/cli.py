@@ -146,7 +146,7 @@ def _sweep(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``mdslide`` argument parser (subcommands ``run``, ``paper``, ``reproduce``, ``sweep``).
+    """Build the ``mdslide`` argument parser (``run``, ``paper``, ``reproduce``, ``sweep``).
 
     Examples
     --------

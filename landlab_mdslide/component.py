@@ -538,11 +538,12 @@ class MDShallowLandslider(Component):
 
     @property
     def water_balance(self) -> dict:
-        """Soil water volumes (m3) since the component was made: ``in`` (rain or
-        infiltration on core nodes), ``outflow`` (saturated flow out through the outlets),
-        ``runoff`` (water that found no pore space: saturation excess, and the water of soil
-        that slides took away), and ``stored`` now (``stored_start`` when made). ``stored -
-        stored_start = in - outflow - runoff`` to round-off.
+        """Soil water volumes (m3) since the component was made.
+
+        A dict: ``in`` (rain or infiltration on core nodes), ``outflow`` (saturated flow out
+        through the outlets), ``runoff`` (water that found no pore space: saturation excess,
+        and the water of soil that slides took away), and ``stored`` now (``stored_start``
+        when made). ``stored - stored_start = in - outflow - runoff`` to round-off.
         """
         cell = self._grid.dx * self._grid.dy
         b = self._water_balance
@@ -725,8 +726,10 @@ class MDShallowLandslider(Component):
         return np.asarray(field, dtype=float) * _M_PER_DAY
 
     def _warn_if_fields_override(self):
-        """Once per field: a field that replaces a keyword of the same quantity, with
-        values other than the keyword's, is said."""
+        """Warn once per field that replaces a keyword of the same quantity, with other values.
+
+        A field whose values are the keyword's is used silently.
+        """
         core = self._grid.core_nodes
         for name, (keyword, factor) in _FIELD_FOR_KEYWORD.items():
             values = self._field(name)
@@ -759,8 +762,11 @@ class MDShallowLandslider(Component):
     # ----------------------------------------------------------- soil water
 
     def _routing_now(self):
-        """The flow routing of the saturated flow (FlowAccumulator's fields when the grid
-        has them, else a private D8 one, made again when the elevation changed)."""
+        """Return the flow routing of the saturated flow.
+
+        FlowAccumulator's fields when the grid has them, else a private D8 one, made again
+        when the elevation changed.
+        """
         grid = self._grid
         names = ("flow__receiver_node", "flow__upstream_node_order", "drainage_area")
         if all(name in grid.at_node for name in names):
@@ -800,7 +806,11 @@ class MDShallowLandslider(Component):
         self._water_m = u + s
 
     def _start_antecedent_water(self):
-        """The steady state of ``antecedent_recharge_mm_per_day`` (TOPMODEL)."""
+        """Start the soil water at the steady state of the antecedent recharge (TOPMODEL).
+
+        The recharge is ``antecedent_recharge_mm_per_day``; with ``hydrology="paper"`` or no
+        recharge nothing is done.
+        """
         o, grid = self._options, self._grid
         if o.hydrology == "paper" or o.antecedent_recharge_mm_per_day == 0:
             return
@@ -821,9 +831,11 @@ class MDShallowLandslider(Component):
                                                     * grid.dx * grid.dy)
 
     def _pore_water_m(self, depth_m=None, water_m=None):
-        """Thickness of the perched water table ``h_w = s / n`` (m), at most the soil
-        ``depth_m`` (default ``soil__depth``); 0 where the soil holds no water
-        (``water_m``) and with ``hydrology="paper"``."""
+        """Thickness of the perched water table ``h_w = s / n`` (m).
+
+        At most the soil ``depth_m`` (default ``soil__depth``); 0 where the soil holds no
+        water (``water_m``) and with ``hydrology="paper"``.
+        """
         if self._options.hydrology == "paper":
             return np.zeros(self._grid.number_of_nodes)
         depth = self._grid.at_node["soil__depth"] if depth_m is None else depth_m
@@ -839,8 +851,11 @@ class MDShallowLandslider(Component):
         at["soil__relative_wetness"][:] = wetness
 
     def _soak_patches(self):
-        """Every active patch stands on the ground's friction of now, and its blocks that
-        never moved hold their node's water now (the water table rose or fell)."""
+        """Bring every active patch up to the ground and the soil water of now.
+
+        Every active patch stands on the ground's friction of now, and its blocks that never
+        moved hold their node's water now (the water table rose or fell).
+        """
         if not self._patches:
             return
         terrain = self._terrain()
@@ -861,9 +876,12 @@ class MDShallowLandslider(Component):
     # ---------------------------------------------------------------- screen
 
     def _gradient(self):
-        """Gradient of the ground the blocks slide on: the surface less the soil that the
-        active patches' blocks carry (with ``update_topography`` that soil is in the
-        elevation, and a moving slide must not slide down its own front)."""
+        """Gradient of the ground the blocks slide on.
+
+        The surface less the soil that the active patches' blocks carry (with
+        ``update_topography`` that soil is in the elevation, and a moving slide must not
+        slide down its own front).
+        """
         grid = self._grid
         valid = self._valid()
         z = grid.at_node["topographic__elevation"]
@@ -900,8 +918,11 @@ class MDShallowLandslider(Component):
                                    pore_water_m=self._pore_water_m(depth_m, water_m))
 
     def _static_friction_now(self, depth_m):
-        """Static friction of the soil water of now: paper eq. 3 on the water held, times
-        the effective-stress fraction of the water table (``hydrology="topmodel"``)."""
+        """Return the static friction of the soil water of now.
+
+        Paper eq. 3 on the water held, times the effective-stress fraction of the water
+        table (``hydrology="topmodel"``).
+        """
         o = self._options
         water = self._water_m
         mu = cp.wet_friction_coefficient(self._tan_phi(), water, o.wet_friction_ratio,
@@ -935,7 +956,10 @@ class MDShallowLandslider(Component):
                 stacklevel=3)
 
     def _terrain(self) -> cp.Terrain:
-        """What blocks feel on every node now (:class:`~landlab_mdslide.coupling.Terrain`)."""
+        """Build what blocks feel on every node now.
+
+        Returns a :class:`~landlab_mdslide.coupling.Terrain`.
+        """
         grid, o = self._grid, self._options
         slope, down_x, down_y, _, _ = self._slope_and_direction()
         alpha = np.arctan(slope)
@@ -1013,8 +1037,11 @@ class MDShallowLandslider(Component):
         self._seed_groups([g for g in groups if g.size], terrain)
 
     def _seed_groups(self, groups, terrain):
-        """Seed each group of nodes: a new patch, or into the patch(es) whose window it
-        reaches (merging those first), so that windows stay disjoint."""
+        """Seed each group of nodes, as a new patch or into the patches it reaches.
+
+        A group goes into the patch(es) whose window it reaches (merging those first), so
+        that windows stay disjoint.
+        """
         slope, _, _, dzdx, dzdy = self._slope_and_direction()
         soil, rules = self._soil(slope), self._rules()
         displacement = self._grid.at_node["landslide__displacement"]
@@ -1119,8 +1146,11 @@ class MDShallowLandslider(Component):
             patch.model = model
 
     def _export_from(self, patch, terrain):
-        """Blocks that reached an outlet have left the grid: book them and take them out,
-        so that they do not dam the blocks behind them."""
+        """Book and take out the blocks of ``patch`` that reached an outlet.
+
+        Blocks that reached an outlet have left the grid: taken out, they do not dam the
+        blocks behind them.
+        """
         under = patch.nodes_under(terrain)
         leaving = (under < 0) | (terrain.kind[np.maximum(under, 0)] == cp.OUTLET)
         if leaving.any():
@@ -1140,9 +1170,11 @@ class MDShallowLandslider(Component):
         self._absorb_overlaps(patch, terrain, window)
 
     def _entrain(self, terrain):
-        """Seed the soil one cell ahead of every moving block (the cell under a moving block
-        holds that block: its soil is seeded once the block has moved on, if it is then
-        ahead of another)."""
+        """Seed the soil one cell ahead of every moving block.
+
+        The cell under a moving block holds that block: its soil is seeded once the block
+        has moved on, if it is then ahead of another.
+        """
         grid = self._grid
         ahead = []
         for patch in self._patches:
@@ -1246,5 +1278,8 @@ class MDShallowLandslider(Component):
 
     @classmethod
     def load(cls, path):
-        """A component, on a new grid holding the saved fields, that continues bit for bit."""
+        """Load a component saved with :meth:`save`.
+
+        It stands on a new grid holding the saved fields and continues bit for bit.
+        """
         return read_state(cls, path)

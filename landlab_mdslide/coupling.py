@@ -23,7 +23,7 @@ _EIGHT_NEIGHBOURS = np.ones((3, 3), dtype=bool)
 
 
 def wet_friction_coefficient(tan_phi, water_m, wet_ratio, wetting_depth_m):
-    """Static friction of soil that has absorbed ``water_m`` of water.
+    """Return the static friction of soil that has absorbed ``water_m`` of water.
 
     Paper eq. 3 (corrected, see ``docs/model.md``) on the grid's wetting clock:
     ``mu = mu_s e^(-w/w_ref) + mu_slow (1 - e^(-w/w_ref))`` with ``mu_s = tan(phi)``,
@@ -75,9 +75,11 @@ def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G,
 
 
 def effective_stress_fraction(load_kg_per_m2, pore_water_m):
-    """Effective over total normal stress at the base of a column of mass ``load`` per unit
-    horizontal area (kg/m2) with a slope-parallel water table ``pore_water_m`` thick:
-    ``max(rho* - rho_w h_w, 0) / rho*`` (1 where there is no load).
+    """Return the effective over the total normal stress at the base of a soil column.
+
+    The column has mass ``load`` per unit horizontal area (kg/m2) and a slope-parallel water
+    table ``pore_water_m`` thick: ``max(rho* - rho_w h_w, 0) / rho*`` (1 where there is no
+    load).
 
     Examples
     --------
@@ -93,8 +95,10 @@ def effective_stress_fraction(load_kg_per_m2, pore_water_m):
 
 
 def surface_gradient(shape, dx, dy, elevation, valid=None):
-    """``(dz/dx, dz/dy)`` at nodes: central differences, one-sided next to the grid's edges
-    and to invalid (closed or nodata) nodes; see :func:`landlab_mdslide.terrain.surface_gradient`.
+    """Return ``(dz/dx, dz/dy)`` at nodes, by central differences.
+
+    One-sided next to the grid's edges and to invalid (closed or nodata) nodes; see
+    :func:`landlab_mdslide.terrain.surface_gradient`.
 
     Examples
     --------
@@ -110,7 +114,7 @@ def surface_gradient(shape, dx, dy, elevation, valid=None):
 
 
 def label_patches(shape, mask, halo):
-    """Connected patches (8-connectivity) of ``mask`` grown by ``halo`` cells.
+    """Label the connected patches (8-connectivity) of ``mask`` grown by ``halo`` cells.
 
     Returns flat labels (0 outside every patch) and the number of patches; patches whose
     halos touch are one patch.
@@ -157,6 +161,11 @@ class PlaneFrame:
 
     @classmethod
     def of_patch(cls, x_of_node, y_of_node, dzdx, dzdy, nodes):
+        """Build the tangent plane of the patch of ``nodes``.
+
+        Its origin is the nodes' mean map position and its downslope direction their mean
+        downhill gradient (``+x`` where that is flat).
+        """
         gx, gy = -float(np.mean(dzdx[nodes])), -float(np.mean(dzdy[nodes]))
         tan_slope = float(np.hypot(gx, gy))
         if tan_slope > 0:
@@ -168,15 +177,18 @@ class PlaneFrame:
 
     @property
     def slope_deg(self) -> float:
+        """Slope of the plane from the horizontal, degrees."""
         return float(np.degrees(np.arccos(self.cos_slope)))
 
     def to_plane(self, X, Y):
+        """Convert map points ``(X, Y)`` to plane coordinates ``(x, y)``."""
         dX, dY = np.asarray(X) - self.origin_x, np.asarray(Y) - self.origin_y
         along = dX * self.dir_x + dY * self.dir_y
         across = -dX * self.dir_y + dY * self.dir_x
         return along / self.cos_slope, across
 
     def to_map(self, x, y):
+        """Convert plane coordinates ``(x, y)`` to map points ``(X, Y)``."""
         along = np.asarray(x) * self.cos_slope
         y = np.asarray(y)
         return (self.origin_x + along * self.dir_x - y * self.dir_y,
@@ -206,12 +218,12 @@ def node_at(shape, dx, dy, xy_of_lower_left, X, Y):
 
 
 def seed_cells(shape, dx, dy, xy_of_lower_left, frame, nodes, per_side):
-    """Blocks over the cells of ``nodes``: ``per_side`` x ``per_side`` per cell, each at the
-    centre of its sub-cell, in the plane of ``frame``.
+    """Seed blocks over the cells of ``nodes``, ``per_side`` x ``per_side`` per cell.
 
-    Every block stands inside its own node's cell (half a sub-cell from its edges), so each
-    cell's soil is shared by exactly ``per_side**2`` blocks. Returns plane positions ``x, y``
-    and the node under each block.
+    Each block is at the centre of its sub-cell, in the plane of ``frame``. Every block stands
+    inside its own node's cell (half a sub-cell from its edges), so each cell's soil is shared
+    by exactly ``per_side**2`` blocks. Returns plane positions ``x, y`` and the node under each
+    block.
 
     Examples
     --------
@@ -232,7 +244,7 @@ def seed_cells(shape, dx, dy, xy_of_lower_left, frame, nodes, per_side):
 
 
 def grid_affine_map(shape, dx, dy, xy_of_lower_left, frame, window):
-    """The zone lookup of a patch's surface: plane ``(x, y)`` -> grid cell ``(col, row)``.
+    """Build the zone lookup of a patch's surface: plane ``(x, y)`` -> grid cell ``(col, row)``.
 
     ``col = floor((X - x_ll) / dx + 1/2)`` with ``X`` the map position of plane point
     ``(x, y)`` (:meth:`PlaneFrame.to_map`), written as ``floor(a0 + ax x + ay y)``, and the
@@ -283,15 +295,17 @@ class Terrain:
     kind: np.ndarray
 
     def window_nodes(self, window):
-        """Node of each zone of ``window = (c0, c1, r0, r1)`` (shape ``(c1-c0, r1-r0)``;
-        -1 off the grid)."""
+        """Return the node of each zone of ``window = (c0, c1, r0, r1)``.
+
+        The array has shape ``(c1-c0, r1-r0)`` and holds -1 off the grid.
+        """
         c0, c1, r0, r1 = window
         cols, rows = np.meshgrid(np.arange(c0, c1), np.arange(r0, r1), indexing="ij")
         on = (cols >= 0) & (cols < self.shape[1]) & (rows >= 0) & (rows < self.shape[0])
         return np.where(on, rows * self.shape[1] + cols, -1)
 
     def surface(self, frame, window):
-        """The bounded surface of a patch in ``frame`` over the cells of ``window``.
+        """Build the bounded surface of a patch in ``frame`` over the cells of ``window``.
 
         Each zone is one grid cell and holds its node's values, gravity expressed in the
         patch's plane basis. Layer ``wall`` is 1 off the grid and on closed nodes (never
@@ -332,7 +346,7 @@ class Terrain:
 
 
 def uniform_terrain(shape, dx, slope_deg=30.0, mu_s=0.6, cohesion_pa=0.0):
-    """A :class:`Terrain` of one slope facing ``+x``, every node ground (for examples).
+    """Build a :class:`Terrain` of one slope facing ``+x``, every node ground (for examples).
 
     Examples
     --------
@@ -348,7 +362,7 @@ def uniform_terrain(shape, dx, slope_deg=30.0, mu_s=0.6, cohesion_pa=0.0):
 
 
 def node_friction(tan_phi, slope_tan, wet_ratio, dynamic_ratio, rheology_mu=None):
-    """Static and dynamic friction coefficients per node, dry and wet.
+    """Return the static and dynamic friction coefficients per node, dry and wet.
 
     Dry static friction ``tan(phi)``, wet ``wet_ratio tan(phi)`` (the paper's ``mu_s``,
     ``mu_slow``). Dry dynamic friction ``dynamic_ratio tan(phi)`` (Coulomb); wet dynamic

@@ -19,7 +19,7 @@ RECORDED = ("soil__depth", "topographic__elevation", "soil_water__depth",
 
 
 def load_dem(path, soil_depth_m=1.0):
-    """A grid from an ESRI ASCII DEM (``landlab.io.esri_ascii``), nodata nodes closed.
+    """Read a grid from an ESRI ASCII DEM (``landlab.io.esri_ascii``), nodata nodes closed.
 
     Nodes holding the file's ``NODATA_VALUE`` (or a non-finite elevation) are closed; their
     elevation is left at the nodata value (-9999 where the file gives none), so it stays

@@ -41,6 +41,18 @@ class SoilLedger:
 
     @classmethod
     def start(cls, depth_m):
+        """Open a ledger on a grid whose soil is all in the grid, none in blocks.
+
+        Parameters
+        ----------
+        depth_m : array_like of float
+            ``soil__depth`` per node, m.
+
+        Returns
+        -------
+        SoilLedger
+            With ``base_m`` and ``written_m`` equal to ``depth_m`` and no changes booked.
+        """
         depth = np.asarray(depth_m, dtype=float)
         n = depth.size
         return cls(depth.copy(), depth.copy(), np.zeros(n), np.zeros(n))
@@ -66,8 +78,17 @@ class SoilLedger:
         self.base_m[nodes] = 0.0
 
     def carried(self, patches, terrain, cell_area_m2):
-        """Soil depth carried by blocks onto each node and taken from each origin node, and
-        the volume standing on outlets (exported)."""
+        """Sum up what the blocks of active patches carry.
+
+        Returns
+        -------
+        arrived : numpy.ndarray
+            Soil depth (m) carried by blocks onto each node.
+        left : numpy.ndarray
+            Soil depth (m) taken by blocks from each origin node.
+        exported : float
+            Volume (m3) of the blocks standing on outlets (exported).
+        """
         n = self.base_m.size
         arrived, left = np.zeros(n), np.zeros(n)
         exported = 0.0

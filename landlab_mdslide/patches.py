@@ -30,8 +30,9 @@ MIN_SEED_GAP = 0.75
 
 @dataclass
 class BlockSoil:
-    """Per-node inputs a new block inherits (plain node arrays): soil depth (m), density
-    (kg/m3), absorbed water (m) and slope (tangent).
+    """Per-node inputs a new block inherits (plain node arrays).
+
+    Soil depth (m), density (kg/m3), absorbed water (m) and slope (tangent).
 
     Examples
     --------
@@ -75,17 +76,22 @@ class Patch:
     gone_moved_m: np.ndarray = field(default_factory=lambda: np.empty(0))
 
     def at_rest(self, rest_speed_m_per_s, rest_time_s) -> bool:
-        """Moved, and now still: no block moving, or none faster than ``rest_speed`` for
-        ``rest_time_s`` (blocks jammed in a pile jitter at the sticking speed for ever)."""
+        """Tell whether the patch has moved and is now still.
+
+        Still: no block moving, or none faster than ``rest_speed_m_per_s`` for
+        ``rest_time_s`` (blocks jammed in a pile jitter at the sticking speed for ever).
+        """
         if not self.had_motion:
             return False
         return not self.model.moving.any() or self.slow_for_s >= rest_time_s
 
     @property
     def time_s(self) -> float:
+        """Model time of the patch's block model on the component's clock, s."""
         return self.start_s + self.model.step * self.md_dt_s
 
     def map_positions(self):
+        """Return the map positions ``(X, Y)`` of the patch's blocks."""
         return self.frame.to_map(self.model.x, self.model.y)
 
     def nodes_under(self, terrain):
@@ -98,8 +104,9 @@ class Patch:
 
 
 def demo_inputs(shape, slope_deg=30.0, depth_m=1.0):
-    """Terrain, soil and rules of a uniform slope facing ``+x`` (10 m cells, 1 block per
-    cell), for examples and tests.
+    """Build the terrain, soil and rules of a uniform slope facing ``+x``.
+
+    10 m cells and 1 block per cell, for examples and tests.
 
     Examples
     --------
@@ -116,8 +123,9 @@ def demo_inputs(shape, slope_deg=30.0, depth_m=1.0):
 
 
 def window_of(nodes, shape, margin=WINDOW_MARGIN_CELLS):
-    """Columns and rows ``(c0, c1, r0, r1)`` (end exclusive) around ``nodes`` plus a margin,
-    at most one ring beyond the grid.
+    """Return the window around ``nodes`` plus a margin.
+
+    Columns and rows ``(c0, c1, r0, r1)`` (end exclusive), at most one ring beyond the grid.
 
     Examples
     --------
@@ -131,7 +139,7 @@ def window_of(nodes, shape, margin=WINDOW_MARGIN_CELLS):
 
 
 def union(a, b):
-    """The smallest window holding windows ``a`` and ``b``.
+    """Return the smallest window holding windows ``a`` and ``b``.
 
     Examples
     --------
@@ -167,10 +175,11 @@ def interior(window, nodes, shape):
 
 @dataclass(frozen=True)
 class BlockRules:
-    """How a node's soil becomes blocks (from the component's options): blocks per cell
-    side, Young's modulus and tensile strength (Pa), drag (1/s), sticking speed (m/s),
-    wetting depth (m), Voellmy's ``g / xi`` (1/m after division by the depth), the MD step
-    (s) and the contact damping ratio.
+    """How a node's soil becomes blocks (from the component's options).
+
+    Blocks per cell side, Young's modulus and tensile strength (Pa), drag (1/s), sticking
+    speed (m/s), wetting depth (m), Voellmy's ``g / xi`` (1/m after division by the depth),
+    the MD step (s) and the contact damping ratio.
 
     Examples
     --------
@@ -218,8 +227,10 @@ def block_properties(terrain, soil, rules, under):
 
 
 def new_patch(terrain, soil, rules, nodes, start_s, dzdx, dzdy, displacement):
-    """A patch of blocks over the cells of ``nodes``, its tangent plane from their mean
-    gradient, standing on a window of the grid around them.
+    """Make a patch of blocks over the cells of ``nodes``.
+
+    Its tangent plane comes from their mean gradient; it stands on a window of the grid
+    around them.
 
     Examples
     --------
@@ -268,7 +279,9 @@ def new_patch(terrain, soil, rules, nodes, start_s, dzdx, dzdy, displacement):
 
 
 def bond_range(spacing, frame):
-    """Neighbours of a cell lattice seen from a plane tilted by ``alpha`` lie up to
+    """Return the bond range of blocks seeded ``spacing`` apart, seen in ``frame``.
+
+    Neighbours of a cell lattice seen from a plane tilted by ``alpha`` lie up to
     ``sqrt(2) R / cos(alpha)`` apart: bond them all.
 
     Examples
@@ -280,9 +293,10 @@ def bond_range(spacing, frame):
 
 
 def add_nodes(patch, terrain, soil, rules, nodes, displacement):
-    """Seed blocks on ``nodes`` (static, bonded among themselves) into an existing patch,
-    leaving out sub-cell positions within :data:`MIN_SEED_GAP` spacings of a block already
-    there. Returns the nodes that received blocks.
+    """Seed blocks on ``nodes`` (static, bonded among themselves) into an existing patch.
+
+    Sub-cell positions within :data:`MIN_SEED_GAP` spacings of a block already there are left
+    out. Returns the nodes that received blocks.
 
     Examples
     --------
@@ -368,8 +382,10 @@ def grow(patch, terrain, window):
 
 
 def soak(patch, water_m):
-    """Blocks of ``patch`` that never moved hold the water of their node now (``water_m``
-    per node, m): a water table that rose or fell under a static patch weighs on it.
+    """Give the blocks of ``patch`` that never moved the water of their node now.
+
+    ``water_m`` is per node, m: a water table that rose or fell under a static patch weighs
+    on it.
 
     Examples
     --------

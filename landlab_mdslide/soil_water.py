@@ -66,8 +66,10 @@ class Routing:
 
 
 def routing_of(grid, elevation=None, flow_director="D8"):
-    """The :class:`Routing` of ``grid``: from FlowAccumulator's fields on it, or from a
-    FlowAccumulator run on a private copy of the grid over ``elevation``.
+    """Return the :class:`Routing` of ``grid``.
+
+    From FlowAccumulator's fields on it, or from a FlowAccumulator run on a private copy of
+    the grid over ``elevation``.
 
     Examples
     --------
@@ -148,7 +150,8 @@ def drainage_time_s(depth_m, porosity, conductivity_m_per_s):
 
 
 def outflow_coefficient_per_s(slope_tan, porosity, conductivity_m_per_s, width_m, area_m2):
-    """``k`` of the saturated store's outflow ``Q / A = k s`` (1/s):
+    """Return ``k`` of the saturated store's outflow ``Q / A = k s`` (1/s).
+
     ``k = K_s sin(theta) b / (n A)``.
 
     Examples
@@ -162,8 +165,10 @@ def outflow_coefficient_per_s(slope_tan, porosity, conductivity_m_per_s, width_m
 
 @dataclass
 class WaterBalance:
-    """Volumes (m3) since the start: water in, out through the outlets, run off, and the
-    water stored at the start."""
+    """Water volumes (m3) since the start.
+
+    Water in, out through the outlets, run off, and the water stored at the start.
+    """
 
     in_m3: float = 0.0
     outflow_m3: float = 0.0
@@ -173,8 +178,10 @@ class WaterBalance:
 
 def drain(unsaturated_m, saturated_m, rate_m_per_s, dt_s, *, depth_m, porosity,
           conductivity_m_per_s, routing, coefficient_per_s, area_m2):
-    """One step of both stores. Returns ``(u, s, runoff_m, outflow_m3)``: the stores at the
-    end of the step, the runoff per node (m) and the volume that left through the outlets.
+    """Run one step of both stores.
+
+    Returns ``(u, s, runoff_m, outflow_m3)``: the stores at the end of the step, the runoff
+    per node (m) and the volume that left through the outlets.
 
     The input ``rate_m_per_s`` (>= 0) falls on the core nodes; water beyond the pore space
     ``n z`` runs off. Soil that is gone (a slide took it) leaves its water as runoff first.
@@ -224,8 +231,11 @@ def drain(unsaturated_m, saturated_m, rate_m_per_s, dt_s, *, depth_m, porosity,
 
 @numba.njit(cache=True)
 def _saturated_step(order, receivers, proportions, core, k, s0, recharge, cap, dt, area):
-    """Implicit Euler of ``ds/dt = r + Q_in / A - k s`` node by node, upslope first, the
-    store capped at ``cap`` (the excess runs off). Returns ``(s1, runoff, outflow_m3)``."""
+    """Take one implicit Euler step of ``ds/dt = r + Q_in / A - k s``, node by node.
+
+    Upslope first, the store capped at ``cap`` (the excess runs off). Returns
+    ``(s1, runoff, outflow_m3)``.
+    """
     n = s0.size
     s1 = s0.copy()
     runoff = np.zeros(n)

@@ -8,7 +8,7 @@ from landlab import RasterModelGrid
 
 def hillslope_hollow(shape=(40, 24), spacing=10.0, steep_deg=32.0, gentle_deg=12.0,
                      hollow_depth_m=4.0, soil_nose_m=0.5, soil_axis_m=2.0):
-    """A hillslope with a convergent hollow: steep above, gentle below, soil thick in the axis.
+    """Build a hillslope with a convergent hollow, steep above and gentle below.
 
     Rows run upslope (north), columns across; the slope faces south (``-y``). The upper
     ``60 %`` of the profile is ``steep_deg``, the lower part ``gentle_deg``, joined smoothly;
@@ -50,7 +50,7 @@ def hollowed_hillslope(shape=(50, 48), spacing=10.0, *, steep_deg=27.0, gentle_d
                        n_hollows=3, hollow_relief_m=15.0, soil_years=20000.0,
                        production_m_per_yr=7.7e-5, production_depth_m=0.5,
                        transport_velocity_m_per_yr=0.01, transport_depth_m=0.5):
-    """A hillslope of hollows and noses whose soil Landlab grew from bare bedrock.
+    """Build a hillslope of hollows and noses whose soil Landlab grew from bare bedrock.
 
     The profile is the one of :func:`hillslope_hollow` (``gentle_deg`` below, ``steep_deg``
     above a smooth break at 35 % of the length); across it ``n_hollows`` hollows alternate
@@ -110,8 +110,11 @@ def hollowed_hillslope(shape=(50, 48), spacing=10.0, *, steep_deg=27.0, gentle_d
 
 
 def _steep_above_a_break(y, length, break_fraction, steep_deg, gentle_deg):
-    """Elevation of a profile ``gentle_deg`` below and ``steep_deg`` above a smooth break
-    at ``break_fraction`` of ``length`` (a logistic gradient, integrated)."""
+    """Return the elevation at ``y`` of a profile with a smooth break of slope.
+
+    The profile is ``gentle_deg`` below and ``steep_deg`` above a smooth break at
+    ``break_fraction`` of ``length`` (a logistic gradient, integrated).
+    """
     y_break, width = break_fraction * length, 0.1 * length
     steep, gentle = np.tan(np.radians(steep_deg)), np.tan(np.radians(gentle_deg))
     s = np.linspace(0.0, length, 2001)
@@ -168,7 +171,7 @@ def ridge_and_valley(shape=(1000, 1000), spacing=10.0, *, regional_slope=0.02,
                      meander_wavelength_m=3000.0, hollow_spacing_m=240.0,
                      hollow_relief_m=12.0, soil_max_m=1.5, soil_min_m=0.5,
                      thin_from_deg=20.0, thin_to_deg=50.0):
-    """A catchment of ridges, side valleys, hollows and a main channel, built analytically.
+    """Build a catchment of ridges, side valleys, hollows and a main channel, analytically.
 
     Rows run upslope (north, ``+y``), columns across (``x``). The elevation is the sum of
     four smooth, deterministic terms (no random numbers), all in metres:
