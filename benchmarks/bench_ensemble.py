@@ -39,14 +39,24 @@ def main(argv=None):
     args = parser.parse_args(argv)
     run_ensemble(PAPER, [0], **{**MEMBERS, "n_steps": 100})  # compile here
     serial = timed(None, args.repeat)
-    with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
+    with (
+        LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster,
+        Client(cluster) as client,
+    ):
         client.run(lambda: run_ensemble(PAPER, [0], **{**MEMBERS, "n_steps": 100}))  # warm
         parallel = timed(client, args.repeat)
-    result = {"members": 8, "workers": 2, "serial_s": serial, "cluster_s": parallel,
-              "speed_up": serial / parallel, "date": time.strftime("%Y-%m-%d")}
-    print(f"8 members: serial {serial:.2f} s, 2 workers {parallel:.2f} s, "
-          f"speed-up {serial / parallel:.2f}x")
+    result = {
+        "members": 8,
+        "workers": 2,
+        "serial_s": serial,
+        "cluster_s": parallel,
+        "speed_up": serial / parallel,
+        "date": time.strftime("%Y-%m-%d"),
+    }
+    print(
+        f"8 members: serial {serial:.2f} s, 2 workers {parallel:.2f} s, "
+        f"speed-up {serial / parallel:.2f}x"
+    )
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=2)

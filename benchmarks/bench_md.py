@@ -33,8 +33,16 @@ import numpy as np
 
 from landlab_mdslide.md import PAPER, BlockModel
 
-SLIDING = PAPER.replace(mu_s=0.5, mu_slow=0.5, mu_d=0.56, mu_dlow=0.55, friction_sd=0.005,
-                        cohesion_mean=0.0, cohesion_sd=0.0, viscosity=0.01)
+SLIDING = PAPER.replace(
+    mu_s=0.5,
+    mu_slow=0.5,
+    mu_d=0.56,
+    mu_dlow=0.55,
+    friction_sd=0.005,
+    cohesion_mean=0.0,
+    cohesion_sd=0.0,
+    viscosity=0.01,
+)
 STATIC = PAPER.replace(water_per_step=0.0)
 
 
@@ -53,10 +61,14 @@ def time_run(params, n_blocks, n_steps, repeat, quiescent_skip):
         model.advance(n_steps)
         seconds.append(time.perf_counter() - start)
     median = statistics.median(seconds[1:])
-    return {"blocks": nx * ny, "steps": n_steps, "seconds": median,
-            "particle_steps_per_s": nx * ny * n_steps / median,
-            "ns_per_particle_step": 1e9 * median / (nx * ny * n_steps),
-            "moving_at_end": int(model.moving.sum())}
+    return {
+        "blocks": nx * ny,
+        "steps": n_steps,
+        "seconds": median,
+        "particle_steps_per_s": nx * ny * n_steps / median,
+        "ns_per_particle_step": 1e9 * median / (nx * ny * n_steps),
+        "moving_at_end": int(model.moving.sum()),
+    }
 
 
 def quiescent_phase(repeat):
@@ -71,8 +83,11 @@ def quiescent_phase(repeat):
         model.advance(first - 1)
         seconds.append(time.perf_counter() - start)
         assert model.step == first - 1 and not model.moving.any()
-    return {"blocks": model.n_blocks, "steps": first - 1,
-            "seconds": statistics.median(seconds[1:])}
+    return {
+        "blocks": model.n_blocks,
+        "steps": first - 1,
+        "seconds": statistics.median(seconds[1:]),
+    }
 
 
 def _lammps():
@@ -110,13 +125,26 @@ def time_lammps(n_blocks, n_steps, repeat):
         _two_one_table(table)
         lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
         for line in [
-            "units lj", "dimension 2", "atom_style atomic", "boundary p p p",
-            "lattice sq 1.0", f"region box block 0 {nx} 0 {ny} -0.5 0.5", "create_box 1 box",
-            "create_atoms 1 box", "mass 1 1.0", "pair_style table linear 2000",
-            f"pair_coeff 1 1 {table} TWOONE 1.415", "neighbor 0.3 bin",
-            "neigh_modify every 1 delay 0 check yes", "fix 1 all nve",
-            "fix 2 all viscous 0.01", "fix 3 all addforce 0.5 0.0 0.0",
-            "fix 4 all enforce2d", "timestep 0.01", "thermo 0", "run 10",
+            "units lj",
+            "dimension 2",
+            "atom_style atomic",
+            "boundary p p p",
+            "lattice sq 1.0",
+            f"region box block 0 {nx} 0 {ny} -0.5 0.5",
+            "create_box 1 box",
+            "create_atoms 1 box",
+            "mass 1 1.0",
+            "pair_style table linear 2000",
+            f"pair_coeff 1 1 {table} TWOONE 1.415",
+            "neighbor 0.3 bin",
+            "neigh_modify every 1 delay 0 check yes",
+            "fix 1 all nve",
+            "fix 2 all viscous 0.01",
+            "fix 3 all addforce 0.5 0.0 0.0",
+            "fix 4 all enforce2d",
+            "timestep 0.01",
+            "thermo 0",
+            "run 10",
         ]:
             lmp.command(line)
         seconds = []
@@ -127,9 +155,14 @@ def time_lammps(n_blocks, n_steps, repeat):
         n_atoms = lmp.get_natoms()
         lmp.close()
     median = statistics.median(seconds)
-    return {"blocks": int(n_atoms), "steps": n_steps, "seconds": median,
-            "particle_steps_per_s": n_atoms * n_steps / median,
-            "ns_per_particle_step": 1e9 * median / (n_atoms * n_steps), "moving_at_end": -1}
+    return {
+        "blocks": int(n_atoms),
+        "steps": n_steps,
+        "seconds": median,
+        "particle_steps_per_s": n_atoms * n_steps / median,
+        "ns_per_particle_step": 1e9 * median / (n_atoms * n_steps),
+        "moving_at_end": -1,
+    }
 
 
 def fs_screen(n=1000, repeat=3):
@@ -150,27 +183,41 @@ def fs_screen(n=1000, repeat=3):
         fs = cp.factor_of_safety(np.hypot(dzdx, dzdy), depth, water, 1800.0, mu, 2000.0)
         labels, n_patches = cp.label_patches(shape, fs < 1.3, 1)
         seconds.append(time.perf_counter() - start)
-    return {"nodes": n * n, "seconds": statistics.median(seconds[1:]),
-            "patches": int(n_patches), "unstable_fraction": float(np.mean(fs < 1.3))}
+    return {
+        "nodes": n * n,
+        "seconds": statistics.median(seconds[1:]),
+        "patches": int(n_patches),
+        "unstable_fraction": float(np.mean(fs < 1.3)),
+    }
 
 
 def state_bytes_per_block(nx=200, ny=50):
     """Bytes of model state per block (arrays the model keeps between steps)."""
     model = BlockModel.lattice(nx, ny, PAPER, seed=0)
-    arrays = [getattr(model, name) for name in BlockModel._STATE_ARRAYS
-              if getattr(model, name).size >= model.n_blocks]
+    arrays = [
+        getattr(model, name)
+        for name in BlockModel._STATE_ARRAYS
+        if getattr(model, name).size >= model.n_blocks
+    ]
     arrays += [*model._bonds, *model._pairs, model._vhx, model._vhy]
     per_block = sum(a.nbytes for a in arrays) / model.n_blocks
     surface = model.surface.layers.nbytes / model.n_blocks
-    return {"blocks": model.n_blocks, "bytes_per_block": per_block,
-            "surface_bytes_per_block": surface}
+    return {
+        "blocks": model.n_blocks,
+        "bytes_per_block": per_block,
+        "surface_bytes_per_block": surface,
+    }
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 10000, 100000, 1000000])
-    parser.add_argument("--steps", type=int, default=None,
-                        help="steps per run (default: about 2e7 particle-steps per run)")
+    parser.add_argument(
+        "--steps",
+        type=int,
+        default=None,
+        help="steps per run (default: about 2e7 particle-steps per run)",
+    )
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--json", help="also write the results to this JSON file")
     args = parser.parse_args(argv)
@@ -181,10 +228,13 @@ def main(argv=None):
             steps = args.steps or max(20, min(2000, int(2e7 / n)))
             row = time_run(params, n, steps, args.repeat, skip)
             rows.append({"case": case, **row})
-            print(f"{case:8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
-                  f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
-                  f"{row['ns_per_particle_step']:7.1f} ns/particle-step "
-                  f"(moving at end: {row['moving_at_end']})", flush=True)
+            print(
+                f"{case:8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
+                f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
+                f"{row['ns_per_particle_step']:7.1f} ns/particle-step "
+                f"(moving at end: {row['moving_at_end']})",
+                flush=True,
+            )
     for n in args.sizes:
         if n < 10**4 or n > 10**5:
             continue  # the design's anchor range
@@ -194,24 +244,39 @@ def main(argv=None):
             print("lammps not installed: no LAMMPS column")
             break
         rows.append({"case": "lammps", **row})
-        print(f"{'lammps':8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
-              f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
-              f"{row['ns_per_particle_step']:7.1f} ns/particle-step", flush=True)
+        print(
+            f"{'lammps':8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
+            f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
+            f"{row['ns_per_particle_step']:7.1f} ns/particle-step",
+            flush=True,
+        )
     q = quiescent_phase(args.repeat)
-    print(f"quiescent phase of the paper run ({q['blocks']} blocks, {q['steps']} steps to the "
-          f"first trigger): {q['seconds'] * 1e3:.3f} ms")
+    print(
+        f"quiescent phase of the paper run ({q['blocks']} blocks, {q['steps']} steps to the "
+        f"first trigger): {q['seconds'] * 1e3:.3f} ms"
+    )
     screen = fs_screen()
-    print(f"FS screen + patch labelling of a {screen['nodes']:,} node grid: "
-          f"{screen['seconds'] * 1e3:.1f} ms ({screen['patches']} patches, "
-          f"{100 * screen['unstable_fraction']:.0f} % of nodes below FS 1.3)")
+    print(
+        f"FS screen + patch labelling of a {screen['nodes']:,} node grid: "
+        f"{screen['seconds'] * 1e3:.1f} ms ({screen['patches']} patches, "
+        f"{100 * screen['unstable_fraction']:.0f} % of nodes below FS 1.3)"
+    )
     memory = state_bytes_per_block()
-    print(f"model state: {memory['bytes_per_block']:.0f} bytes per block (+ surface raster "
-          f"{memory['surface_bytes_per_block']:.0f} bytes per block on the paper lattice)")
+    print(
+        f"model state: {memory['bytes_per_block']:.0f} bytes per block (+ surface raster "
+        f"{memory['surface_bytes_per_block']:.0f} bytes per block on the paper lattice)"
+    )
     result = {
-        "machine": {"python": sys.version.split()[0], "platform": platform.platform(),
-                    "processor": platform.processor() or platform.machine()},
-        "date": time.strftime("%Y-%m-%d"), "rows": rows, "quiescent": q,
-        "fs_screen": screen, "state_memory": memory,
+        "machine": {
+            "python": sys.version.split()[0],
+            "platform": platform.platform(),
+            "processor": platform.processor() or platform.machine(),
+        },
+        "date": time.strftime("%Y-%m-%d"),
+        "rows": rows,
+        "quiescent": q,
+        "fs_screen": screen,
+        "state_memory": memory,
     }
     if args.json:
         with open(args.json, "w") as f:

@@ -74,8 +74,9 @@ ALIASES = {"a": "sources", "b": "storm", "c": "synthetic"}
 HELENS_SOIL = dict(depth_max_m=1.2, depth_min_m=0.3, slope_min_deg=20.0, slope_max_deg=45.0)
 HELENS_STORM = dict(rain_mm_per_hr=20.0, hours=6)
 #: Case c's landscape (keywords of ``ridge_and_valley``) and storm.
-SYNTHETIC_TERRAIN = dict(spacing=10.0, soil_max_m=1.5, soil_min_m=0.5, thin_from_deg=20.0,
-                         thin_to_deg=50.0)
+SYNTHETIC_TERRAIN = dict(
+    spacing=10.0, soil_max_m=1.5, soil_min_m=0.5, thin_from_deg=20.0, thin_to_deg=50.0
+)
 SYNTHETIC_STORM = dict(rain_mm_per_hr=5.0, hours=6)
 
 
@@ -94,15 +95,20 @@ class Probe:
         self.bursts = 0
         self.rounds = 0
         self.burst_s = 0.0  # wall time inside the bursts (serial: the block model itself)
-        self.exact = all(hasattr(slider, name) for name in
-                         ("_run_bursts", "_seed_groups", "_entrain", "_patches"))
+        self.exact = all(
+            hasattr(slider, name)
+            for name in ("_run_bursts", "_seed_groups", "_entrain", "_patches")
+        )
         if self.exact:
             self._wrap()
 
     def _wrap(self):
         slider = self.slider
-        run_bursts, seed_groups, entrain = (slider._run_bursts, slider._seed_groups,
-                                            slider._entrain)
+        run_bursts, seed_groups, entrain = (
+            slider._run_bursts,
+            slider._seed_groups,
+            slider._entrain,
+        )
 
         def counted_bursts(jobs):
             self.max_blocks = max(self.max_blocks, slider.n_blocks)
@@ -122,6 +128,7 @@ class Probe:
                 self.seeded += slider.n_blocks - before
                 self.max_blocks = max(self.max_blocks, slider.n_blocks)
                 return out
+
             return wrapper
 
         slider._run_bursts = counted_bursts
@@ -141,13 +148,16 @@ class Probe:
         self.advanced += int(blocks * dt / self.slider.md_dt_s)
 
     def summary(self):
-        return {"max_blocks": int(self.max_blocks),
-                "seeded_blocks": int(self.seeded) if self.exact else None,
-                "particle_steps": int(self.advanced),
-                "particle_steps_how": "measured per burst" if self.exact
-                else "estimated upper bound",
-                "skipped_particle_steps": int(self.skipped), "bursts": self.bursts,
-                "burst_rounds": self.rounds, "burst_s": self.burst_s if self.exact else None}
+        return {
+            "max_blocks": int(self.max_blocks),
+            "seeded_blocks": int(self.seeded) if self.exact else None,
+            "particle_steps": int(self.advanced),
+            "particle_steps_how": "measured per burst" if self.exact else "estimated upper bound",
+            "skipped_particle_steps": int(self.skipped),
+            "bursts": self.bursts,
+            "burst_rounds": self.rounds,
+            "burst_s": self.burst_s if self.exact else None,
+        }
 
 
 class QuietCounter:
@@ -184,8 +194,9 @@ def run_case(build, steps, **component_kwargs):
     """Build the grid, make the component, run ``steps`` (a list of ``(dt, before)``, where
     ``before(grid)`` sets the forcing); time, memory and probe figures plus the grid."""
     with QuietCounter() as quiet:
-        return _run_case(build, steps, None if component_kwargs.get("client") else quiet,
-                         **component_kwargs)
+        return _run_case(
+            build, steps, None if component_kwargs.get("client") else quiet, **component_kwargs
+        )
 
 
 def _run_case(build, steps, quiet, **component_kwargs):
@@ -209,12 +220,20 @@ def _run_case(build, steps, quiet, **component_kwargs):
     tracemalloc.stop()
     if quiet is not None:
         quiet.probe = None
-    figures = {"setup_s": setup_s, "run_s": run_s, "cpu_s": cpu_s, "md_dt_s": slider.md_dt_s,
-               "load_avg_1min": [load, os.getloadavg()[0]],
-               "nodes": int(grid.number_of_nodes), "core_nodes": int(grid.core_nodes.size),
-               "tracemalloc_peak_mib": peak / 2**20, "maxrss_mib": maxrss_mib(),
-               "exported_m3": float(slider.exported_volume),
-               "warnings": sorted({str(w.message)[:160] for w in caught}), **probe.summary()}
+    figures = {
+        "setup_s": setup_s,
+        "run_s": run_s,
+        "cpu_s": cpu_s,
+        "md_dt_s": slider.md_dt_s,
+        "load_avg_1min": [load, os.getloadavg()[0]],
+        "nodes": int(grid.number_of_nodes),
+        "core_nodes": int(grid.core_nodes.size),
+        "tracemalloc_peak_mib": peak / 2**20,
+        "maxrss_mib": maxrss_mib(),
+        "exported_m3": float(slider.exported_volume),
+        "warnings": sorted({str(w.message)[:160] for w in caught}),
+        **probe.summary(),
+    }
     return grid, slider, z0, figures
 
 
@@ -254,25 +273,37 @@ def case_sources(data):
         grid.add_field("mass__wasting_id", ids, at="node")
         return grid
 
-    grid, slider, z0, row = run_case(build, [(10.0, lambda g: None)] * 60,
-                                     release="sources", update_topography=True)
+    grid, slider, z0, row = run_case(
+        build, [(10.0, lambda g: None)] * 60, release="sources", update_topography=True
+    )
     z = grid.at_node["topographic__elevation"]
     valid = grid.status_at_node != grid.BC_NODE_IS_CLOSED
     change = np.where(valid, z - z0, 0.0)
     source = grid.at_node["mass__wasting_id"] > 0
     deposit = grid.at_node["landslide__deposition"] > 0.01
-    row.update(case="sources", label="Mt. St. Helens, mapped source, 60 x 10 s",
-               source_cells=int(source.sum()), changed_cells_1cm=int((np.abs(change) > 0.01)
-                                                                     .sum()),
-               moved_m3=moved_m3(grid))
+    row.update(
+        case="sources",
+        label="Mt. St. Helens, mapped source, 60 x 10 s",
+        source_cells=int(source.sum()),
+        changed_cells_1cm=int((np.abs(change) > 0.01).sum()),
+        moved_m3=moved_m3(grid),
+    )
     if source.any() and deposit.any():
         top = np.flatnonzero(source)[np.argmax(z0[source])]
         low = np.flatnonzero(deposit)[np.argmin(z0[deposit])]
         drop = float(z0[top] - z0[low])
-        length = float(np.hypot(grid.x_of_node[top] - grid.x_of_node[low],
-                                grid.y_of_node[top] - grid.y_of_node[low]))
-        row.update(h_m=drop, l_m=length, h_over_l=drop / length if length else None,
-                   travel_angle_deg=float(np.degrees(np.arctan2(drop, length))))
+        length = float(
+            np.hypot(
+                grid.x_of_node[top] - grid.x_of_node[low],
+                grid.y_of_node[top] - grid.y_of_node[low],
+            )
+        )
+        row.update(
+            h_m=drop,
+            l_m=length,
+            h_over_l=drop / length if length else None,
+            travel_angle_deg=float(np.degrees(np.arctan2(drop, length))),
+        )
     else:
         row.update(h_m=None, l_m=None, h_over_l=None, travel_angle_deg=None)
     dod = _read_asc(data / "DEM_of_Difference.asc")
@@ -285,6 +316,7 @@ def case_sources(data):
 def _storm_steps(rain_mm_per_hr, hours):
     def rain(grid):
         grid.at_node["rainfall__flux"][:] = rain_mm_per_hr
+
     return [(3600.0, rain)] * hours
 
 
@@ -296,20 +328,28 @@ def case_storm(data):
     def build():
         grid = load_dem(data / "pre_runout_DEM.asc", soil_depth_m=1.2)
         valid = valid_nodes(grid)
-        slope = np.hypot(*surface_gradient(grid.shape, grid.dx, grid.dy,
-                                           grid.at_node["topographic__elevation"], valid))
-        grid.at_node["soil__depth"][:] = np.where(valid, thinned_soil_depth(slope,
-                                                                            **HELENS_SOIL),
-                                                  0.0)
+        slope = np.hypot(
+            *surface_gradient(
+                grid.shape, grid.dx, grid.dy, grid.at_node["topographic__elevation"], valid
+            )
+        )
+        grid.at_node["soil__depth"][:] = np.where(
+            valid, thinned_soil_depth(slope, **HELENS_SOIL), 0.0
+        )
         grid.add_zeros("rainfall__flux", at="node")
         return grid
 
     grid, slider, _, row = run_case(build, _storm_steps(**HELENS_STORM), release="unstable")
-    row.update(case="storm", label=f"Mt. St. Helens, {HELENS_STORM['hours']} h of "
-                                   f"{HELENS_STORM['rain_mm_per_hr']:g} mm/h",
-               failed_cells=failed_cells(grid),
-               failed_fraction=failed_cells(grid) / grid.core_nodes.size,
-               moved_m3=moved_m3(grid), soil_rule=HELENS_SOIL, storm=HELENS_STORM)
+    row.update(
+        case="storm",
+        label=f"Mt. St. Helens, {HELENS_STORM['hours']} h of "
+        f"{HELENS_STORM['rain_mm_per_hr']:g} mm/h",
+        failed_cells=failed_cells(grid),
+        failed_fraction=failed_cells(grid) / grid.core_nodes.size,
+        moved_m3=moved_m3(grid),
+        soil_rule=HELENS_SOIL,
+        storm=HELENS_STORM,
+    )
     return row
 
 
@@ -320,6 +360,7 @@ def _synthetic_build(shape):
         grid = ridge_and_valley(shape=shape, **SYNTHETIC_TERRAIN)
         grid.add_zeros("rainfall__flux", at="node")
         return grid
+
     return build
 
 
@@ -340,28 +381,44 @@ def case_synthetic(shape, workers=2):
     build = _synthetic_build(shape)
     steps = _storm_steps(**SYNTHETIC_STORM)
     grid, slider, _, serial = run_case(build, steps, release="unstable")
-    fields = {name: grid.at_node[name].copy() for name in
-              ("soil__depth", "landslide__failed", "landslide__displacement")}
-    label = (f"{shape[0]} x {shape[1]} ridge_and_valley, {SYNTHETIC_STORM['hours']} h of "
-             f"{SYNTHETIC_STORM['rain_mm_per_hr']:g} mm/h")
-    serial.update(case="synthetic", label=label + ", serial",
-                  failed_cells=failed_cells(grid),
-                  failed_fraction=failed_cells(grid) / grid.core_nodes.size,
-                  moved_m3=moved_m3(grid), terrain=SYNTHETIC_TERRAIN, storm=SYNTHETIC_STORM)
+    fields = {
+        name: grid.at_node[name].copy()
+        for name in ("soil__depth", "landslide__failed", "landslide__displacement")
+    }
+    label = (
+        f"{shape[0]} x {shape[1]} ridge_and_valley, {SYNTHETIC_STORM['hours']} h of "
+        f"{SYNTHETIC_STORM['rain_mm_per_hr']:g} mm/h"
+    )
+    serial.update(
+        case="synthetic",
+        label=label + ", serial",
+        failed_cells=failed_cells(grid),
+        failed_fraction=failed_cells(grid) / grid.core_nodes.size,
+        moved_m3=moved_m3(grid),
+        terrain=SYNTHETIC_TERRAIN,
+        storm=SYNTHETIC_STORM,
+    )
     del grid, slider
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
+    with (
+        LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
         client.run(_warm_workers)  # kernels loaded before the clock starts
-        grid, slider, _, cluster_row = run_case(build, steps, release="unstable",
-                                                client=client)
+        grid, slider, _, cluster_row = run_case(build, steps, release="unstable", client=client)
         rss = client.run(_worker_maxrss)
     same = all(np.array_equal(fields[name], grid.at_node[name]) for name in fields)
-    cluster_row.update(case="synthetic-cluster", label=label + f", {workers} workers",
-                       failed_cells=failed_cells(grid),
-                       failed_fraction=failed_cells(grid) / grid.core_nodes.size,
-                       moved_m3=moved_m3(grid), same_as_serial=bool(same),
-                       worker_maxrss_mib=max(rss.values()),
-                       speed_up=serial["run_s"] / cluster_row["run_s"])
+    cluster_row.update(
+        case="synthetic-cluster",
+        label=label + f", {workers} workers",
+        failed_cells=failed_cells(grid),
+        failed_fraction=failed_cells(grid) / grid.core_nodes.size,
+        moved_m3=moved_m3(grid),
+        same_as_serial=bool(same),
+        worker_maxrss_mib=max(rss.values()),
+        speed_up=serial["run_s"] / cluster_row["run_s"],
+    )
     return [serial, cluster_row]
 
 
@@ -392,9 +449,14 @@ def machine():
                 return line.split(":", 1)[1].strip()
         return platform.processor() or platform.machine()
 
-    return {"python": sys.version.split()[0], "numba": numba.__version__,
-            "numpy": np.__version__, "platform": platform.platform(),
-            "cpus": os.cpu_count(), "cpu_model": cpu_model()}
+    return {
+        "python": sys.version.split()[0],
+        "numba": numba.__version__,
+        "numpy": np.__version__,
+        "platform": platform.platform(),
+        "cpus": os.cpu_count(),
+        "cpu_model": cpu_model(),
+    }
 
 
 def _fmt(value, spec="", missing="-"):
@@ -402,51 +464,68 @@ def _fmt(value, spec="", missing="-"):
 
 
 def print_row(row):
-    line = (f"{row['label']}: run {row['run_s']:.2f} s (of which bursts "
-            f"{_fmt(row['burst_s'], '.2f')} s in {row['burst_rounds']} rounds; this process's "
-            f"CPU {row['cpu_s']:.2f} s; grid {row['setup_s']:.2f} s; load "
-            f"{row['load_avg_1min'][0]:.1f} -> {row['load_avg_1min'][1]:.1f}), "
-            f"blocks max {row['max_blocks']:,}, seeded {_fmt(row['seeded_blocks'], ',')}, "
-            f"particle-steps {row['particle_steps']:.3g} ({row['particle_steps_how']}")
+    line = (
+        f"{row['label']}: run {row['run_s']:.2f} s (of which bursts "
+        f"{_fmt(row['burst_s'], '.2f')} s in {row['burst_rounds']} rounds; this process's "
+        f"CPU {row['cpu_s']:.2f} s; grid {row['setup_s']:.2f} s; load "
+        f"{row['load_avg_1min'][0]:.1f} -> {row['load_avg_1min'][1]:.1f}), "
+        f"blocks max {row['max_blocks']:,}, seeded {_fmt(row['seeded_blocks'], ',')}, "
+        f"particle-steps {row['particle_steps']:.3g} ({row['particle_steps_how']}"
+    )
     if row["skipped_particle_steps"]:
         line += f"; >= {row['skipped_particle_steps']:.3g} crossed by the quiescent skip"
-    line += (f"), md dt {row['md_dt_s'] * 1e3:.2f} ms, tracemalloc peak "
-             f"{row['tracemalloc_peak_mib']:.0f} MiB, maxrss {row['maxrss_mib']:.0f} MiB")
+    line += (
+        f"), md dt {row['md_dt_s'] * 1e3:.2f} ms, tracemalloc peak "
+        f"{row['tracemalloc_peak_mib']:.0f} MiB, maxrss {row['maxrss_mib']:.0f} MiB"
+    )
     if "worker_maxrss_mib" in row:
         line += f" (largest worker {row['worker_maxrss_mib']:.0f} MiB)"
     print(line, flush=True)
     if row["case"] == "sources":
-        print(f"  {row['source_cells']} source cells; cells changed > 1 cm: "
-              f"{row['changed_cells_1cm']}; moved {row['moved_m3']:.0f} m3, exported "
-              f"{row['exported_m3']:.0f} m3; H/L {_fmt(row['h_over_l'], '.3f')} "
-              f"(H {_fmt(row['h_m'], '.0f')} m, L {_fmt(row['l_m'], '.0f')} m, travel angle "
-              f"{_fmt(row['travel_angle_deg'], '.1f')} deg); observed DoD: "
-              f"{row['observed_changed_cells_0p5m']} of {row['observed_valid_cells']} cells "
-              "changed > 0.5 m (context only, nothing calibrated)", flush=True)
+        print(
+            f"  {row['source_cells']} source cells; cells changed > 1 cm: "
+            f"{row['changed_cells_1cm']}; moved {row['moved_m3']:.0f} m3, exported "
+            f"{row['exported_m3']:.0f} m3; H/L {_fmt(row['h_over_l'], '.3f')} "
+            f"(H {_fmt(row['h_m'], '.0f')} m, L {_fmt(row['l_m'], '.0f')} m, travel angle "
+            f"{_fmt(row['travel_angle_deg'], '.1f')} deg); observed DoD: "
+            f"{row['observed_changed_cells_0p5m']} of {row['observed_valid_cells']} cells "
+            "changed > 0.5 m (context only, nothing calibrated)",
+            flush=True,
+        )
     else:
-        print(f"  failed cells {row['failed_cells']:,} ({100 * row['failed_fraction']:.2f} % "
-              f"of core nodes), moved {row['moved_m3']:.0f} m3, exported "
-              f"{row['exported_m3']:.0f} m3", flush=True)
+        print(
+            f"  failed cells {row['failed_cells']:,} ({100 * row['failed_fraction']:.2f} % "
+            f"of core nodes), moved {row['moved_m3']:.0f} m3, exported "
+            f"{row['exported_m3']:.0f} m3",
+            flush=True,
+        )
     if row["case"] == "storm":
         s = row["soil_rule"]
-        print(f"  soil: {s['depth_max_m']} m up to {s['slope_min_deg']:g} deg, thinning "
-              f"linearly in tan(slope) to {s['depth_min_m']} m at {s['slope_max_deg']:g} deg "
-              "and steeper (Saulnier et al. 1997)", flush=True)
+        print(
+            f"  soil: {s['depth_max_m']} m up to {s['slope_min_deg']:g} deg, thinning "
+            f"linearly in tan(slope) to {s['depth_min_m']} m at {s['slope_max_deg']:g} deg "
+            "and steeper (Saulnier et al. 1997)",
+            flush=True,
+        )
     if row["case"] == "synthetic-cluster":
-        print(f"  speed-up {row['speed_up']:.2f}x over serial; fields identical to the "
-              f"serial run: {row['same_as_serial']}", flush=True)
+        print(
+            f"  speed-up {row['speed_up']:.2f}x over serial; fields identical to the "
+            f"serial run: {row['same_as_serial']}",
+            flush=True,
+        )
     for message in row["warnings"]:
         print(f"  warning: {message}", flush=True)
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cases", nargs="+", default=list(CASES),
-                        choices=[*CASES, *ALIASES])
-    parser.add_argument("--quick", action="store_true",
-                        help="the synthetic catchment at 300 x 300 (a smoke test)")
-    parser.add_argument("--data", type=pathlib.Path, default=DATA,
-                        help="folder of the Mt. St. Helens rasters")
+    parser.add_argument("--cases", nargs="+", default=list(CASES), choices=[*CASES, *ALIASES])
+    parser.add_argument(
+        "--quick", action="store_true", help="the synthetic catchment at 300 x 300 (a smoke test)"
+    )
+    parser.add_argument(
+        "--data", type=pathlib.Path, default=DATA, help="folder of the Mt. St. Helens rasters"
+    )
     parser.add_argument("--json", help="also write the results to this JSON file")
     args = parser.parse_args(argv)
     cases = list(dict.fromkeys(ALIASES.get(c, c) for c in args.cases))
@@ -456,8 +535,7 @@ def main(argv=None):
         if case in ("sources", "storm"):
             missing = helens_missing(args.data)
             if missing:
-                message = (f"case {case} skipped: {', '.join(missing)} not found in "
-                           f"{args.data}")
+                message = f"case {case} skipped: {', '.join(missing)} not found in {args.data}"
                 print(message, flush=True)
                 skipped.append(message)
                 continue
@@ -468,10 +546,19 @@ def main(argv=None):
         for row in new:
             print_row(row)
         rows += new
-    result = {"machine": machine(), "date": time.strftime("%Y-%m-%d"),
-              "command": " ".join(["python", "benchmarks/bench_terrain.py",
-                                   *(argv if argv is not None else sys.argv[1:])]),
-              "rows": rows, "skipped": skipped}
+    result = {
+        "machine": machine(),
+        "date": time.strftime("%Y-%m-%d"),
+        "command": " ".join(
+            [
+                "python",
+                "benchmarks/bench_terrain.py",
+                *(argv if argv is not None else sys.argv[1:]),
+            ]
+        ),
+        "rows": rows,
+        "skipped": skipped,
+    }
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=2)

@@ -5,8 +5,7 @@ from landlab_mdslide import __version__
 project = "landlab_mdslide"
 author = "landlab_mdslide developers"
 release = version = __version__
-extensions = ["myst_parser", "sphinx.ext.autodoc", "sphinx.ext.napoleon",
-              "sphinx.ext.mathjax"]
+extensions = ["myst_parser", "sphinx.ext.autodoc", "sphinx.ext.napoleon", "sphinx.ext.mathjax"]
 source_suffix = {".md": "markdown"}
 exclude_patterns = ["_build", "reproduction/*"]
 napoleon_google_docstring = False

@@ -72,11 +72,16 @@ def _run(args) -> int:
         grid = hollowed_hillslope()
         if args.soil_depth is not None:
             grid.at_node["soil__depth"][:] = args.soil_depth
-            grid.at_node["topographic__elevation"][:] = \
+            grid.at_node["topographic__elevation"][:] = (
                 grid.at_node["bedrock__elevation"] + args.soil_depth
-    slider, fields = jobs.run_storm(grid, rain_mm_per_hr=args.rain, storm_hours=args.hours,
-                                    dry_hours=args.dry_hours,
-                                    antecedent_recharge_mm_per_day=args.antecedent_recharge)
+            )
+    slider, fields = jobs.run_storm(
+        grid,
+        rain_mm_per_hr=args.rain,
+        storm_hours=args.hours,
+        dry_hours=args.dry_hours,
+        antecedent_recharge_mm_per_day=args.antecedent_recharge,
+    )
     print("\n".join(jobs.write_outputs(grid, slider, fields, args.out)))
     return 0
 
@@ -103,12 +108,17 @@ def _sweep(args) -> int:
     fields = set(PAPER.to_attrs())
     for name, *values in args.param:
         if name not in fields or not values:
-            raise ValueError(f"--param {name}: need a Parameters field and at least one value;"
-                             f" fields: {sorted(fields)}")
+            raise ValueError(
+                f"--param {name}: need a Parameters field and at least one value;"
+                f" fields: {sorted(fields)}"
+            )
     grids = [[float(v) for v in values] for _, *values in args.param]
     combos = list(itertools.product(*grids))
-    params = [PAPER.replace(**dict(zip(names, combo, strict=True)))
-              for combo in combos for _ in args.seeds]
+    params = [
+        PAPER.replace(**dict(zip(names, combo, strict=True)))
+        for combo in combos
+        for _ in args.seeds
+    ]
     seeds = [seed for _ in combos for seed in args.seeds]
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -118,28 +128,39 @@ def _sweep(args) -> int:
     else:
         from dask.distributed import Client, LocalCluster
 
-        with LocalCluster(n_workers=args.workers, threads_per_worker=1,
-                          dashboard_address=None) as cluster, Client(cluster) as client:
+        with (
+            LocalCluster(
+                n_workers=args.workers, threads_per_worker=1, dashboard_address=None
+            ) as cluster,
+            Client(cluster) as client,
+        ):
             ens = run_ensemble(params, seeds, **kwargs, client=client)
     ens.to_netcdf(out / "ensemble.nc")
     first = ens.trigger_time.min("block") / PAPER.dt
     moved = ens.trigger_time.notnull().mean("block")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     x = ens[names[0]].values
-    for ax, values, label in ((axes[0], first.values, "first trigger [steps]"),
-                              (axes[1], moved.values, "fraction of blocks moved")):
+    for ax, values, label in (
+        (axes[0], first.values, "first trigger [steps]"),
+        (axes[1], moved.values, "fraction of blocks moved"),
+    ):
         ax.plot(x, values, "o", alpha=0.6)
         ax.set_xlabel(names[0])
         ax.set_ylabel(label)
     fig.savefig(out / "sweep_summary.png", dpi=110)
-    lines = [f"sweep over {', '.join(names)}: {len(combos)} combinations x {len(args.seeds)} "
-             f"seeds = {ens.sizes['member']} members"]
+    lines = [
+        f"sweep over {', '.join(names)}: {len(combos)} combinations x {len(args.seeds)} "
+        f"seeds = {ens.sizes['member']} members"
+    ]
     for k in range(ens.sizes["member"]):
         setting = ", ".join(f"{n} = {float(ens[n][k]):g}" for n in names)
-        lines.append(f"  {setting}, seed {int(ens.seed[k])}: first trigger "
-                     f"{float(first[k]):.0f} steps, {100 * float(moved[k]):.0f} % moved")
-    lines.append(f"wrote {out / 'ensemble.nc'}, {out / 'sweep_summary.png'}, "
-                 f"{out / 'summary.txt'}")
+        lines.append(
+            f"  {setting}, seed {int(ens.seed[k])}: first trigger "
+            f"{float(first[k]):.0f} steps, {100 * float(moved[k]):.0f} % moved"
+        )
+    lines.append(
+        f"wrote {out / 'ensemble.nc'}, {out / 'sweep_summary.png'}, {out / 'summary.txt'}"
+    )
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
@@ -154,20 +175,32 @@ def build_parser() -> argparse.ArgumentParser:
     >>> args.command, args.rain, args.hours, args.out
     ('run', 30.0, 12, 'mdslide_output')
     """
-    parser = argparse.ArgumentParser(prog="mdslide", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="mdslide", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="a storm on a synthetic hillslope or your DEM")
-    run.add_argument("--dem", help="ESRI ASCII DEM (default: the built-in hillslope of "
-                     "hollows, its soil grown by Landlab)")
-    run.add_argument("--soil-depth", type=float, default=None,
-                     help="uniform soil depth in m (default: the hillslope's own, 1 m on a DEM)")
+    run.add_argument(
+        "--dem",
+        help="ESRI ASCII DEM (default: the built-in hillslope of "
+        "hollows, its soil grown by Landlab)",
+    )
+    run.add_argument(
+        "--soil-depth",
+        type=float,
+        default=None,
+        help="uniform soil depth in m (default: the hillslope's own, 1 m on a DEM)",
+    )
     run.add_argument("--rain", type=float, default=25.0, help="rain rate, mm/h (default 25)")
     run.add_argument("--hours", type=int, default=8, help="storm duration, h (default 8)")
     run.add_argument("--dry-hours", type=int, default=2, help="dry hours after (default 2)")
-    run.add_argument("--antecedent-recharge", type=float, default=0.3,
-                     help="the soil starts wet with the steady state of this recharge, "
-                          "mm/day (default 0.3, a wet season)")
+    run.add_argument(
+        "--antecedent-recharge",
+        type=float,
+        default=0.3,
+        help="the soil starts wet with the steady state of this recharge, "
+        "mm/day (default 0.3, a wet season)",
+    )
     run.add_argument("--out", default="mdslide_output", help="output folder")
     run.set_defaults(func=_run)
     paper = sub.add_parser("paper", help="the paper's experiment with the block model alone")
@@ -175,28 +208,40 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--ny", type=int, default=20, help="blocks across (default 20)")
     paper.add_argument("--steps", type=int, default=3000, help="steps (default 3000)")
     paper.add_argument("--record-every", type=int, default=10)
-    paper.add_argument("--viscosity", type=float, default=0.01,
-                       help="viscous drag mu: the paper's 0.05, 0.01 or 0 (default 0.01)")
+    paper.add_argument(
+        "--viscosity",
+        type=float,
+        default=0.01,
+        help="viscous drag mu: the paper's 0.05, 0.01 or 0 (default 0.01)",
+    )
     paper.add_argument("--seed", type=int, default=0)
     paper.add_argument("--out", default="mdslide_paper", help="output folder")
     paper.set_defaults(func=_paper)
-    rep = sub.add_parser("reproduce", help="the paper's experiments at three viscosities: "
-                         "figures and a Markdown report")
+    rep = sub.add_parser(
+        "reproduce",
+        help="the paper's experiments at three viscosities: figures and a Markdown report",
+    )
     rep.add_argument("--out", default="docs/reproduction", help="figure folder")
     rep.add_argument("--report", default=None, help="report path (default: <out>.md)")
     rep.add_argument("--seed", type=int, default=0)
     rep.set_defaults(func=_reproduce)
     sw = sub.add_parser("sweep", help="an ensemble over parameters and seeds (Dask optional)")
-    sw.add_argument("--param", nargs="+", action="append", required=True,
-                    metavar=("NAME", "VALUE"),
-                    help="a Parameters field and its values, e.g. --param viscosity 0.05 0")
+    sw.add_argument(
+        "--param",
+        nargs="+",
+        action="append",
+        required=True,
+        metavar=("NAME", "VALUE"),
+        help="a Parameters field and its values, e.g. --param viscosity 0.05 0",
+    )
     sw.add_argument("--seeds", type=int, nargs="+", default=[0])
     sw.add_argument("--nx", type=int, default=30)
     sw.add_argument("--ny", type=int, default=10)
     sw.add_argument("--steps", type=int, default=2000)
     sw.add_argument("--record-every", type=int, default=50)
-    sw.add_argument("--workers", type=int, default=0,
-                    help="LocalCluster workers (default 0: serial)")
+    sw.add_argument(
+        "--workers", type=int, default=0, help="LocalCluster workers (default 0: serial)"
+    )
     sw.add_argument("--scheduler", default=None, help="address of a running Dask scheduler")
     sw.add_argument("--out", default="mdslide_sweep")
     sw.set_defaults(func=_sweep)

@@ -19,9 +19,15 @@ from .state import read_state, write_state
 from .terrain import valid_nodes
 
 _INOUT_FLOATS = ("topographic__elevation", "soil__depth")
-_IN_FLOATS = ("topographic__slope", "rainfall__flux", "soil_water_infiltration__depth",
-              "soil__density", "soil__internal_friction_angle", "soil__mode_total_cohesion",
-              "soil__saturated_hydraulic_conductivity")
+_IN_FLOATS = (
+    "topographic__slope",
+    "rainfall__flux",
+    "soil_water_infiltration__depth",
+    "soil__density",
+    "soil__internal_friction_angle",
+    "soil__mode_total_cohesion",
+    "soil__saturated_hydraulic_conductivity",
+)
 _MM_PER_HR = 1e-3 / 3600.0  # m/s
 _M_PER_DAY = 1.0 / 86400.0  # m/s
 _RELEASES = ("unstable", "sources", "both")
@@ -81,34 +87,68 @@ class SliderOptions:
     contact_damping_ratio: float = 0.35
 
     def __post_init__(self):
-        floats = ("friction_angle_deg", "cohesion_pa", "soil_density", "wet_friction_ratio",
-                  "dynamic_friction_ratio", "wetting_depth_m", "youngs_modulus_pa",
-                  "tensile_strength_pa", "damping_per_s", "v_threshold_m_per_s", "seed_fs",
-                  "failure_displacement_m", "voellmy_mu", "voellmy_xi_m_per_s2",
-                  "min_soil_depth_m", "contact_damping_ratio", "porosity",
-                  "conductivity_m_per_s", "antecedent_recharge_mm_per_day")
+        floats = (
+            "friction_angle_deg",
+            "cohesion_pa",
+            "soil_density",
+            "wet_friction_ratio",
+            "dynamic_friction_ratio",
+            "wetting_depth_m",
+            "youngs_modulus_pa",
+            "tensile_strength_pa",
+            "damping_per_s",
+            "v_threshold_m_per_s",
+            "seed_fs",
+            "failure_displacement_m",
+            "voellmy_mu",
+            "voellmy_xi_m_per_s2",
+            "min_soil_depth_m",
+            "contact_damping_ratio",
+            "porosity",
+            "conductivity_m_per_s",
+            "antecedent_recharge_mm_per_day",
+        )
         for name in floats:
             object.__setattr__(self, name, _real(name, getattr(self, name)))
         for name in ("blocks_per_cell", "halo_cells"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float | np.number) or \
-                    int(value) != value or value < (1 if name == "blocks_per_cell" else 0):
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, int | float | np.number)
+                or int(value) != value
+                or value < (1 if name == "blocks_per_cell" else 0)
+            ):
                 low = 1 if name == "blocks_per_cell" else 0
                 raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
             object.__setattr__(self, name, int(value))
-        positive = ("soil_density", "wetting_depth_m", "youngs_modulus_pa", "seed_fs",
-                    "failure_displacement_m", "voellmy_xi_m_per_s2", "conductivity_m_per_s")
+        positive = (
+            "soil_density",
+            "wetting_depth_m",
+            "youngs_modulus_pa",
+            "seed_fs",
+            "failure_displacement_m",
+            "voellmy_xi_m_per_s2",
+            "conductivity_m_per_s",
+        )
         for name in positive:
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)!r}")
-        for name in ("cohesion_pa", "tensile_strength_pa", "damping_per_s",
-                     "v_threshold_m_per_s", "voellmy_mu", "min_soil_depth_m",
-                     "contact_damping_ratio", "antecedent_recharge_mm_per_day"):
+        for name in (
+            "cohesion_pa",
+            "tensile_strength_pa",
+            "damping_per_s",
+            "v_threshold_m_per_s",
+            "voellmy_mu",
+            "min_soil_depth_m",
+            "contact_damping_ratio",
+            "antecedent_recharge_mm_per_day",
+        ):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
         if not 0 <= self.friction_angle_deg < 90:
             raise ValueError(
-                f"friction_angle_deg must lie in [0, 90), got {self.friction_angle_deg!r}")
+                f"friction_angle_deg must lie in [0, 90), got {self.friction_angle_deg!r}"
+            )
         for name in ("wet_friction_ratio", "dynamic_friction_ratio", "porosity"):
             if not 0 < getattr(self, name) <= 1:
                 raise ValueError(f"{name} must lie in (0, 1], got {getattr(self, name)!r}")
@@ -312,123 +352,223 @@ class MDShallowLandslider(Component):
     }"""
     _info = {
         "topographic__elevation": {
-            "dtype": float, "intent": "inout", "optional": False, "units": "m",
-            "mapping": "node", "doc": "Land surface topographic elevation",
+            "dtype": float,
+            "intent": "inout",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Land surface topographic elevation",
         },
         "topographic__slope": {
-            "dtype": float, "intent": "in", "optional": True, "units": "tan theta",
-            "mapping": "node", "doc": "gradient of the ground surface",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "tan theta",
+            "mapping": "node",
+            "doc": "gradient of the ground surface",
         },
         "soil__depth": {
-            "dtype": float, "intent": "inout", "optional": False, "units": "m",
-            "mapping": "node", "doc": "Depth of soil or weathered bedrock",
+            "dtype": float,
+            "intent": "inout",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Depth of soil or weathered bedrock",
         },
         "rainfall__flux": {
-            "dtype": float, "intent": "in", "optional": True, "units": "mm/hr",
-            "mapping": "node", "doc": "Depth of water delivered per unit time in each storm",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "mm/hr",
+            "mapping": "node",
+            "doc": "Depth of water delivered per unit time in each storm",
         },
         "soil_water_infiltration__depth": {
-            "dtype": float, "intent": "in", "optional": True, "units": "m", "mapping": "node",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "m",
+            "mapping": "node",
             "doc": "Water column height above the surface previously absorbed into the soil. "
-                   "Note that this is NOT the actual depth of the wetted front, which also "
-                   "depends on the porosity.",
+            "Note that this is NOT the actual depth of the wetted front, which also "
+            "depends on the porosity.",
         },
         "soil__density": {
-            "dtype": float, "intent": "in", "optional": True, "units": "kg/m3",
-            "mapping": "node", "doc": "wet bulk density of soil",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "kg/m3",
+            "mapping": "node",
+            "doc": "wet bulk density of soil",
         },
         "soil__internal_friction_angle": {
-            "dtype": float, "intent": "in", "optional": True, "units": "degrees",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "degrees",
             "mapping": "node",
             "doc": "critical angle just before failure due to friction between particles",
         },
         "soil__mode_total_cohesion": {
-            "dtype": float, "intent": "in", "optional": True, "units": "Pa or kg/m-s2",
-            "mapping": "node", "doc": "mode of combined root and soil cohesion at node",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "Pa or kg/m-s2",
+            "mapping": "node",
+            "doc": "mode of combined root and soil cohesion at node",
         },
         "soil__saturated_hydraulic_conductivity": {
-            "dtype": float, "intent": "in", "optional": True, "units": "m/day",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "m/day",
             "mapping": "node",
             "doc": "mode rate of water transmitted through soil - provided if transmissivity "
-                   "is NOT provided to calculate tranmissivity with soil depth",
+            "is NOT provided to calculate tranmissivity with soil depth",
         },
         "bedrock__elevation": {
-            "dtype": float, "intent": "in", "optional": True, "units": "m",
-            "mapping": "node", "doc": "elevation of the bedrock surface",
+            "dtype": float,
+            "intent": "in",
+            "optional": True,
+            "units": "m",
+            "mapping": "node",
+            "doc": "elevation of the bedrock surface",
         },
         "mass__wasting_id": {
-            "dtype": int, "intent": "in", "optional": True, "units": "-", "mapping": "node",
+            "dtype": int,
+            "intent": "in",
+            "optional": True,
+            "units": "-",
+            "mapping": "node",
             "doc": "integer or float id of each mass wasting area is assigned"
-                   "                 to all nodes representing the mass wasting area.",
+            "                 to all nodes representing the mass wasting area.",
         },
         "landslide__factor_of_safety": {
-            "dtype": float, "intent": "out", "optional": False, "units": "-",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "-",
             "mapping": "node",
             "doc": "infinite-slope factor of safety with the forces of the block rule "
-                   "(static friction decayed by the absorbed water, cohesion, water weight)",
+            "(static friction decayed by the absorbed water, cohesion, water weight)",
         },
         "landslide__unstable_mask": {
-            "dtype": bool, "intent": "out", "optional": False, "units": "-",
-            "mapping": "node", "doc": "node carries blocks of an active unstable patch",
+            "dtype": bool,
+            "intent": "out",
+            "optional": False,
+            "units": "-",
+            "mapping": "node",
+            "doc": "node carries blocks of an active unstable patch",
         },
         "landslide__failed": {
-            "dtype": bool, "intent": "out", "optional": False, "units": "-",
+            "dtype": bool,
+            "intent": "out",
+            "optional": False,
+            "units": "-",
             "mapping": "node",
             "doc": "soil of the node moved farther than the failure displacement",
         },
         "landslide__displacement": {
-            "dtype": float, "intent": "out", "optional": False, "units": "m",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
             "mapping": "node",
             "doc": "mean horizontal displacement of the blocks that started at the node",
         },
         "landslide__trigger_time": {
-            "dtype": float, "intent": "out", "optional": False, "units": "s",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "s",
             "mapping": "node",
             "doc": "model time at which the first block of the node moved (NaN: never)",
         },
         "landslide__erosion": {
-            "dtype": float, "intent": "out", "optional": False, "units": "m",
-            "mapping": "node", "doc": "Total erosion caused by landsliding ",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Total erosion caused by landsliding ",
         },
         "landslide__deposition": {
-            "dtype": float, "intent": "out", "optional": False, "units": "m",
-            "mapping": "node", "doc": "Total deposition of derived sediment",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
+            "mapping": "node",
+            "doc": "Total deposition of derived sediment",
         },
         "landslide__cumulative_erosion": {
-            "dtype": float, "intent": "out", "optional": False, "units": "m",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
             "mapping": "node",
             "doc": "net soil depth removed by landslides since the component was made",
         },
         "landslide__cumulative_deposition": {
-            "dtype": float, "intent": "out", "optional": False, "units": "m",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
             "mapping": "node",
             "doc": "net soil depth deposited by landslides since the component was made",
         },
         "soil_water__depth": {
-            "dtype": float, "intent": "out", "optional": False, "units": "m",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "m",
             "mapping": "node",
             "doc": "depth of water held by the soil per unit horizontal area, unsaturated "
-                   "and saturated zones together",
+            "and saturated zones together",
         },
         "soil__relative_wetness": {
-            "dtype": float, "intent": "out", "optional": False, "units": "-",
+            "dtype": float,
+            "intent": "out",
+            "optional": False,
+            "units": "-",
             "mapping": "node",
             "doc": "thickness of the perched water table over the soil depth (TOPMODEL "
-                   "wetness, 0 to 1)",
+            "wetness, 0 to 1)",
         },
     }
 
-
     def __init__(
-        self, grid, *, friction_angle_deg=32.0, cohesion_pa=2000.0, soil_density=1800.0,
-        wet_friction_ratio=0.8, dynamic_friction_ratio=0.85, wetting_depth_m=0.05,
-        youngs_modulus_pa=5e6, tensile_strength_pa=2000.0, damping_per_s=0.1,
-        v_threshold_m_per_s=0.01, blocks_per_cell=1, seed_fs=1.0, halo_cells=1,
-        failure_displacement_m=0.5, md_dt_s=None, update_topography=None, release="both",
-        rheology="voellmy", voellmy_mu=0.1, voellmy_xi_m_per_s2=500.0, min_soil_depth_m=0.1,
-        entrainment=False, contact_damping_ratio=0.35, hydrology="topmodel",
-        porosity=sw.POROSITY, conductivity_m_per_s=sw.CONDUCTIVITY_M_PER_S,
-        antecedent_recharge_mm_per_day=0.0, seed=None, client=None,
+        self,
+        grid,
+        *,
+        friction_angle_deg=32.0,
+        cohesion_pa=2000.0,
+        soil_density=1800.0,
+        wet_friction_ratio=0.8,
+        dynamic_friction_ratio=0.85,
+        wetting_depth_m=0.05,
+        youngs_modulus_pa=5e6,
+        tensile_strength_pa=2000.0,
+        damping_per_s=0.1,
+        v_threshold_m_per_s=0.01,
+        blocks_per_cell=1,
+        seed_fs=1.0,
+        halo_cells=1,
+        failure_displacement_m=0.5,
+        md_dt_s=None,
+        update_topography=None,
+        release="both",
+        rheology="voellmy",
+        voellmy_mu=0.1,
+        voellmy_xi_m_per_s2=500.0,
+        min_soil_depth_m=0.1,
+        entrainment=False,
+        contact_damping_ratio=0.35,
+        hydrology="topmodel",
+        porosity=sw.POROSITY,
+        conductivity_m_per_s=sw.CONDUCTIVITY_M_PER_S,
+        antecedent_recharge_mm_per_day=0.0,
+        seed=None,
+        client=None,
     ):
         """Check the grid and the options, create the output fields, write the FS.
 
@@ -436,9 +576,13 @@ class MDShallowLandslider(Component):
         """
         if not isinstance(grid, RasterModelGrid):
             raise ValueError(
-                f"MDShallowLandslider needs a RasterModelGrid, got {type(grid).__name__}")
-        options = {k: v for k, v in locals().items()
-                   if k not in ("self", "grid", "seed", "client", "__class__")}
+                f"MDShallowLandslider needs a RasterModelGrid, got {type(grid).__name__}"
+            )
+        options = {
+            k: v
+            for k, v in locals().items()
+            if k not in ("self", "grid", "seed", "client", "__class__")
+        }
         has_bedrock = "bedrock__elevation" in grid.at_node
         if update_topography is None:
             options["update_topography"] = has_bedrock
@@ -448,19 +592,25 @@ class MDShallowLandslider(Component):
                 "bedrock__elevation: soil models that rebuild soil__depth from the elevation "
                 "and the bedrock (DepthDependentDiffuser) will put back the soil the slides "
                 "moved. Leave update_topography unset (True with bedrock) to keep "
-                "topographic__elevation = bedrock__elevation + soil__depth.", UserWarning,
-                stacklevel=2)
+                "topographic__elevation = bedrock__elevation + soil__depth.",
+                UserWarning,
+                stacklevel=2,
+            )
         self._options = SliderOptions(**options)
         if seed is not None:
-            warnings.warn("MDShallowLandslider: `seed` is deprecated and has no effect (the "
-                          "grid component draws no random numbers)", FutureWarning,
-                          stacklevel=2)
+            warnings.warn(
+                "MDShallowLandslider: `seed` is deprecated and has no effect (the "
+                "grid component draws no random numbers)",
+                FutureWarning,
+                stacklevel=2,
+            )
         from .ensemble import _client
 
         self._client = _client(client)[0]
         super().__init__(grid)
-        created = [n for n in self._info if "out" == self._info[n]["intent"]
-                   and n not in grid.at_node]
+        created = [
+            n for n in self._info if "out" == self._info[n]["intent"] and n not in grid.at_node
+        ]
         self.initialize_output_fields()
         if "landslide__trigger_time" in created:
             grid.at_node["landslide__trigger_time"][:] = np.nan
@@ -548,9 +698,13 @@ class MDShallowLandslider(Component):
         cell = self._grid.dx * self._grid.dy
         b = self._water_balance
         core = self._grid.core_nodes
-        return {"in": b.in_m3, "outflow": b.outflow_m3, "runoff": b.runoff_m3,
-                "stored": float(self._water_m[core].sum() * cell),
-                "stored_start": b.stored_start_m3}
+        return {
+            "in": b.in_m3,
+            "outflow": b.outflow_m3,
+            "runoff": b.runoff_m3,
+            "stored": float(self._water_m[core].sum() * cell),
+            "stored_start": b.stored_start_m3,
+        }
 
     # ------------------------------------------------------------------ run
 
@@ -563,8 +717,8 @@ class MDShallowLandslider(Component):
             Duration of the step (s, > 0); numpy scalars are accepted.
         """
         if isinstance(dt, bool | np.bool_) or not (
-                isinstance(dt, int | float | np.integer | np.floating)
-                and math.isfinite(dt) and dt > 0):
+            isinstance(dt, int | float | np.integer | np.floating) and math.isfinite(dt) and dt > 0
+        ):
             raise ValueError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         dt = float(dt)
         self._check_inputs()  # nothing changes before the inputs are known to be good
@@ -619,17 +773,20 @@ class MDShallowLandslider(Component):
             if values is None:
                 continue
             if name in _INOUT_FLOATS and values.dtype != np.float64:
-                raise FieldError(f"{name} must be float64 (the component writes it), got "
-                                 f"{values.dtype}: add it with dtype=float")
+                raise FieldError(
+                    f"{name} must be float64 (the component writes it), got "
+                    f"{values.dtype}: add it with dtype=float"
+                )
             if values.dtype == bool or not np.issubdtype(values.dtype, np.number):
                 raise FieldError(f"{name} must hold numbers, got {values.dtype}")
             # closed nodes (nodata) may hold anything in the elevation: it is never read
-            bad = ~np.isfinite(values) & (open_nodes if name == "topographic__elevation"
-                                          else True)
+            bad = ~np.isfinite(values) & (open_nodes if name == "topographic__elevation" else True)
             if bad.any():
-                raise ValueError(f"{name} has non-finite values, e.g. "
-                                 f"{values[bad][0].item()!r} at node "
-                                 f"{int(np.flatnonzero(bad)[0])}")
+                raise ValueError(
+                    f"{name} has non-finite values, e.g. "
+                    f"{values[bad][0].item()!r} at node "
+                    f"{int(np.flatnonzero(bad)[0])}"
+                )
         z = grid.at_node["topographic__elevation"]
         nodata = open_nodes & (np.isin(z, _NODATA_MARKERS) | (z < -1e30))
         if nodata.any():
@@ -638,16 +795,21 @@ class MDShallowLandslider(Component):
                 f"topographic__elevation holds the nodata marker {z[k].item()!r} at open "
                 f"node {k} "
                 f"({int(nodata.sum())} nodes): close them first, e.g. "
-                f"grid.set_nodata_nodes_to_closed(z, {z[k].item()!r})")
+                f"grid.set_nodata_nodes_to_closed(z, {z[k].item()!r})"
+            )
         rules = {
             "soil__depth": (lambda v: v >= 0, "must be >= 0"),
-            "topographic__slope": (lambda v: v >= 0,
-                                   "must be a tangent >= 0 (slope below 90 degrees)"),
+            "topographic__slope": (
+                lambda v: v >= 0,
+                "must be a tangent >= 0 (slope below 90 degrees)",
+            ),
             "rainfall__flux": (lambda v: v >= 0, "must be >= 0"),
             "soil_water_infiltration__depth": (lambda v: v >= 0, "must be >= 0"),
             "soil__density": (lambda v: v > 0, "must be > 0"),
-            "soil__internal_friction_angle": (lambda v: (v >= 0) & (v < 90),
-                                              "must lie in [0, 90) degrees"),
+            "soil__internal_friction_angle": (
+                lambda v: (v >= 0) & (v < 90),
+                "must lie in [0, 90) degrees",
+            ),
             "soil__mode_total_cohesion": (lambda v: v >= 0, "must be >= 0"),
             "soil__saturated_hydraulic_conductivity": (lambda v: v > 0, "must be > 0"),
         }
@@ -670,7 +832,8 @@ class MDShallowLandslider(Component):
                     "soil_water_infiltration__depth is cumulative and must not decrease: "
                     f"{infiltration[k].item()!r} at node {k} after "
                     f"{self._infiltration_last[k].item()!r} "
-                    "at the last step")
+                    "at the last step"
+                )
 
     def _check_mass_wasting_id(self):
         ids = self._field("mass__wasting_id")
@@ -681,31 +844,41 @@ class MDShallowLandslider(Component):
         bad = ~np.isfinite(ids) | (ids < 0) | (ids != np.round(ids))
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
-            raise ValueError(f"mass__wasting_id must be whole numbers >= 0 (0: no source), "
-                             f"got {ids[k].item()!r} at node {k}")
+            raise ValueError(
+                f"mass__wasting_id must be whole numbers >= 0 (0: no source), "
+                f"got {ids[k].item()!r} at node {k}"
+            )
 
     def _rain_m_per_s(self):
         """Rain (m/s) per node from ``rainfall__flux`` at node or at grid; None without."""
         grid = self._grid
-        elsewhere = [at for at in ("link", "patch", "corner", "face", "cell")
-                     if "rainfall__flux" in grid[at]]
+        elsewhere = [
+            at
+            for at in ("link", "patch", "corner", "face", "cell")
+            if "rainfall__flux" in grid[at]
+        ]
         if elsewhere:
-            raise FieldError(f"rainfall__flux must be at node or at grid, found at "
-                             f"{elsewhere[0]}")
+            raise FieldError(f"rainfall__flux must be at node or at grid, found at {elsewhere[0]}")
         at_grid = "rainfall__flux" in grid.at_grid
         if at_grid and "rainfall__flux" in grid.at_node:
             if "rainfall__flux at grid" not in self._warned:
                 self._warned.add("rainfall__flux at grid")
-                warnings.warn("MDShallowLandslider: rainfall__flux is both at node and at "
-                              "grid; the node field is used", UserWarning, stacklevel=4)
+                warnings.warn(
+                    "MDShallowLandslider: rainfall__flux is both at node and at "
+                    "grid; the node field is used",
+                    UserWarning,
+                    stacklevel=4,
+                )
             at_grid = False
         if not at_grid:
             rain = self._field("rainfall__flux")
             return None if rain is None else np.asarray(rain, dtype=float) * _MM_PER_HR
         value = np.asarray(grid.at_grid["rainfall__flux"], dtype=float)
         if value.size != 1 or not np.isfinite(value).all() or value.ravel()[0] < 0:
-            raise ValueError(f"rainfall__flux at grid must be one finite value >= 0 (mm/hr), "
-                             f"got {grid.at_grid['rainfall__flux']!r}")
+            raise ValueError(
+                f"rainfall__flux at grid must be one finite value >= 0 (mm/hr), "
+                f"got {grid.at_grid['rainfall__flux']!r}"
+            )
         return np.full(grid.number_of_nodes, float(value.ravel()[0]) * _MM_PER_HR)
 
     def _valid(self):
@@ -743,7 +916,10 @@ class MDShallowLandslider(Component):
             warnings.warn(
                 f"MDShallowLandslider: the grid field {name} (e.g. {field_values[0]:g} at "
                 f"node {int(core[0])}) is used instead of {keyword}={keyword_value!r}; "
-                f"remove the field to use the keyword", UserWarning, stacklevel=3)
+                f"remove the field to use the keyword",
+                UserWarning,
+                stacklevel=3,
+            )
 
     def _infiltration_now(self):
         infiltration = self._field("soil_water_infiltration__depth")
@@ -753,8 +929,11 @@ class MDShallowLandslider(Component):
         """Water absorbed per second at each node during this step (m/s)."""
         infiltration = self._field("soil_water_infiltration__depth")
         if infiltration is not None:
-            last = (np.zeros(infiltration.shape) if self._infiltration_last is None
-                    else self._infiltration_last)
+            last = (
+                np.zeros(infiltration.shape)
+                if self._infiltration_last is None
+                else self._infiltration_last
+            )
             return (np.asarray(infiltration, dtype=float) - last) / dt
         rain = self._rain_m_per_s()
         return np.zeros(self._grid.number_of_nodes) if rain is None else rain
@@ -785,8 +964,12 @@ class MDShallowLandslider(Component):
         routing = self._routing_now()
         conductivity = self._conductivity()
         slope = self._slope_and_direction()[0]
-        coefficient = sw.outflow_coefficient_per_s(slope, o.porosity, conductivity, grid.dx,
-                                                   grid.dx * grid.dy) * routing.core
+        coefficient = (
+            sw.outflow_coefficient_per_s(
+                slope, o.porosity, conductivity, grid.dx, grid.dx * grid.dy
+            )
+            * routing.core
+        )
         return routing, conductivity, coefficient
 
     def _drain(self, rate_m_per_s, dt, depth_m):
@@ -795,9 +978,17 @@ class MDShallowLandslider(Component):
         cell = grid.dx * grid.dy
         routing, conductivity, coefficient = self._hydraulics(depth_m)
         u, s, runoff, outflow = sw.drain(
-            self._unsaturated_m, self._saturated_m, rate_m_per_s, dt, depth_m=depth_m,
-            porosity=o.porosity, conductivity_m_per_s=conductivity, routing=routing,
-            coefficient_per_s=coefficient, area_m2=cell)
+            self._unsaturated_m,
+            self._saturated_m,
+            rate_m_per_s,
+            dt,
+            depth_m=depth_m,
+            porosity=o.porosity,
+            conductivity_m_per_s=conductivity,
+            routing=routing,
+            coefficient_per_s=coefficient,
+            area_m2=cell,
+        )
         balance = self._water_balance
         balance.in_m3 += float(rate_m_per_s[routing.core].sum() * dt * cell)
         balance.outflow_m3 += outflow
@@ -818,17 +1009,18 @@ class MDShallowLandslider(Component):
         depth = np.asarray(grid.at_node["soil__depth"], dtype=float)
         routing, conductivity, _ = self._hydraulics(depth)
         slope = self._slope_and_direction()[0]
-        wetness = sw.steady_state_wetness(recharge, routing.drainage_area, grid.dx,
-                                          conductivity * depth, slope)
+        wetness = sw.steady_state_wetness(
+            recharge, routing.drainage_area, grid.dx, conductivity * depth, slope
+        )
         capacity = o.porosity * depth
-        u = np.minimum(recharge * sw.drainage_time_s(depth, o.porosity, conductivity),
-                       capacity)
+        u = np.minimum(recharge * sw.drainage_time_s(depth, o.porosity, conductivity), capacity)
         s = np.minimum(wetness * capacity, capacity - u)
         self._unsaturated_m = np.where(routing.core, u, 0.0)
         self._saturated_m = np.where(routing.core, s, 0.0)
         self._water_m = self._unsaturated_m + self._saturated_m
-        self._water_balance.stored_start_m3 = float(self._water_m[routing.core].sum()
-                                                    * grid.dx * grid.dy)
+        self._water_balance.stored_start_m3 = float(
+            self._water_m[routing.core].sum() * grid.dx * grid.dy
+        )
 
     def _pore_water_m(self, depth_m=None, water_m=None):
         """Thickness of the perched water table ``h_w = s / n`` (m).
@@ -903,19 +1095,27 @@ class MDShallowLandslider(Component):
         return slope, down_x, down_y, dzdx, dzdy
 
     def _tan_phi(self):
-        return np.tan(np.radians(self._node_param("soil__internal_friction_angle",
-                                                  self._options.friction_angle_deg)))
+        return np.tan(
+            np.radians(
+                self._node_param("soil__internal_friction_angle", self._options.friction_angle_deg)
+            )
+        )
 
     def _fs(self, water_m, depth_m):
         o = self._options
-        mu = cp.wet_friction_coefficient(self._tan_phi(), water_m, o.wet_friction_ratio,
-                                         o.wetting_depth_m)
+        mu = cp.wet_friction_coefficient(
+            self._tan_phi(), water_m, o.wet_friction_ratio, o.wetting_depth_m
+        )
         slope = self._slope_and_direction()[0]
-        return cp.factor_of_safety(slope, depth_m, water_m,
-                                   self._node_param("soil__density", o.soil_density), mu,
-                                   self._node_param("soil__mode_total_cohesion",
-                                                    o.cohesion_pa),
-                                   pore_water_m=self._pore_water_m(depth_m, water_m))
+        return cp.factor_of_safety(
+            slope,
+            depth_m,
+            water_m,
+            self._node_param("soil__density", o.soil_density),
+            mu,
+            self._node_param("soil__mode_total_cohesion", o.cohesion_pa),
+            pore_water_m=self._pore_water_m(depth_m, water_m),
+        )
 
     def _static_friction_now(self, depth_m):
         """Return the static friction of the soil water of now.
@@ -925,10 +1125,12 @@ class MDShallowLandslider(Component):
         """
         o = self._options
         water = self._water_m
-        mu = cp.wet_friction_coefficient(self._tan_phi(), water, o.wet_friction_ratio,
-                                         o.wetting_depth_m)
-        load = self._node_param("soil__density", o.soil_density) * depth_m + \
-            cp.WATER_DENSITY * water
+        mu = cp.wet_friction_coefficient(
+            self._tan_phi(), water, o.wet_friction_ratio, o.wetting_depth_m
+        )
+        load = (
+            self._node_param("soil__density", o.soil_density) * depth_m + cp.WATER_DENSITY * water
+        )
         return mu * cp.effective_stress_fraction(load, self._pore_water_m(depth_m, water))
 
     def _write_factor_of_safety(self):
@@ -952,8 +1154,10 @@ class MDShallowLandslider(Component):
                 "the first step. Remedies: thinner soil on steep slopes (e.g. "
                 "landlab_mdslide.terrain.thinned_soil_depth), release='sources' to release "
                 "only the mapped sources, or soil depth from a soil model (e.g. Landlab's "
-                "DepthDependentDiffuser with ExponentialWeatherer).", UserWarning,
-                stacklevel=3)
+                "DepthDependentDiffuser with ExponentialWeatherer).",
+                UserWarning,
+                stacklevel=3,
+            )
 
     def _terrain(self) -> cp.Terrain:
         """Build what blocks feel on every node now.
@@ -965,7 +1169,8 @@ class MDShallowLandslider(Component):
         alpha = np.arctan(slope)
         voellmy = o.voellmy_mu if o.rheology == "voellmy" else None
         mu_s, mu_slow, mu_d, mu_dlow = cp.node_friction(
-            self._tan_phi(), slope, o.wet_friction_ratio, o.dynamic_friction_ratio, voellmy)
+            self._tan_phi(), slope, o.wet_friction_ratio, o.dynamic_friction_ratio, voellmy
+        )
         if o.hydrology == "topmodel":
             # the water state holds through the step: the ground's static friction is that
             # of now, wetting decay and pore pressure in it, for blocks wet or dry
@@ -980,22 +1185,46 @@ class MDShallowLandslider(Component):
         kind = np.full(grid.number_of_nodes, cp.OUTLET, dtype=np.int64)
         kind[grid.core_nodes] = cp.GROUND
         kind[(status == grid.BC_NODE_IS_CLOSED) | ~self._valid()] = cp.WALL
-        return cp.Terrain(tuple(grid.shape), grid.dx, grid.dy, tuple(grid.xy_of_lower_left),
-                          mu_s, mu_slow, mu_d, mu_dlow, cohesion, cp.G * np.sin(alpha),
-                          down_x, down_y, cp.G * np.cos(alpha), kind)
+        return cp.Terrain(
+            tuple(grid.shape),
+            grid.dx,
+            grid.dy,
+            tuple(grid.xy_of_lower_left),
+            mu_s,
+            mu_slow,
+            mu_d,
+            mu_dlow,
+            cohesion,
+            cp.G * np.sin(alpha),
+            down_x,
+            down_y,
+            cp.G * np.cos(alpha),
+            kind,
+        )
 
     def _soil(self, slope):
         o = self._options
-        return pt.BlockSoil(self._ledger.base_m, self._node_param("soil__density",
-                                                                  o.soil_density),
-                            self._water_m, slope)
+        return pt.BlockSoil(
+            self._ledger.base_m,
+            self._node_param("soil__density", o.soil_density),
+            self._water_m,
+            slope,
+        )
 
     def _rules(self) -> pt.BlockRules:
         o = self._options
         turbulence = cp.G / o.voellmy_xi_m_per_s2 if o.rheology == "voellmy" else 0.0
-        return pt.BlockRules(o.blocks_per_cell, o.youngs_modulus_pa, o.tensile_strength_pa,
-                             o.damping_per_s, o.v_threshold_m_per_s, o.wetting_depth_m,
-                             turbulence, self._md_dt_s, o.contact_damping_ratio)
+        return pt.BlockRules(
+            o.blocks_per_cell,
+            o.youngs_modulus_pa,
+            o.tensile_strength_pa,
+            o.damping_per_s,
+            o.v_threshold_m_per_s,
+            o.wetting_depth_m,
+            turbulence,
+            self._md_dt_s,
+            o.contact_damping_ratio,
+        )
 
     # ------------------------------------------------------------------ seed
 
@@ -1012,16 +1241,18 @@ class MDShallowLandslider(Component):
         ok = np.zeros(grid.number_of_nodes, dtype=bool)
         ok[grid.core_nodes] = True
         ok &= terrain.kind == cp.GROUND
-        return ok & (self._ledger.base_m >= self._options.min_soil_depth_m) & \
-            ~self._occupied(terrain)
+        return (
+            ok & (self._ledger.base_m >= self._options.min_soil_depth_m) & ~self._occupied(terrain)
+        )
 
     def _seed_unstable(self, unstable):
         terrain = self._terrain()
         seedable = self._seedable(terrain)
         if not (unstable & seedable).any():
             return
-        labels, n = cp.label_patches(self._grid.shape, unstable & seedable,
-                                     self._options.halo_cells)
+        labels, n = cp.label_patches(
+            self._grid.shape, unstable & seedable, self._options.halo_cells
+        )
         groups = [np.flatnonzero((labels == k) & seedable) for k in range(1, n + 1)]
         self._seed_groups([g for g in groups if g.size], terrain)
 
@@ -1050,8 +1281,9 @@ class MDShallowLandslider(Component):
             window = pt.window_of(nodes, terrain.shape)
             hosts = [p for p in self._patches if pt.overlap(p.window, window)]
             if not hosts:
-                patch = pt.new_patch(terrain, soil, rules, nodes, self._time_s, dzdx, dzdy,
-                                     displacement)
+                patch = pt.new_patch(
+                    terrain, soil, rules, nodes, self._time_s, dzdx, dzdy, displacement
+                )
                 self._patches.append(patch)
                 self._n_patches_made += 1
                 self._ledger.hand_to_blocks(nodes, cell)
@@ -1063,8 +1295,7 @@ class MDShallowLandslider(Component):
     def _absorb_overlaps(self, host, terrain, window):
         """Grow ``host`` onto ``window``, merging every patch whose window it then meets."""
         while True:
-            guests = [p for p in self._patches if p is not host and pt.overlap(p.window,
-                                                                               window)]
+            guests = [p for p in self._patches if p is not host and pt.overlap(p.window, window)]
             if not guests:
                 break
             for guest in guests:
@@ -1079,8 +1310,13 @@ class MDShallowLandslider(Component):
     def _advance_patches(self, rate_m_per_s, target_s, dt):
         terrain = self._terrain() if self._patches else None
         long_step = self.n_blocks * dt / self._md_dt_s > 5e7
-        with tqdm(total=int(math.ceil(dt)), unit="s", desc="MDShallowLandslider", leave=False,
-                  disable=None if long_step else True) as bar:
+        with tqdm(
+            total=int(math.ceil(dt)),
+            unit="s",
+            desc="MDShallowLandslider",
+            leave=False,
+            disable=None if long_step else True,
+        ) as bar:
             done_s = 0
             while True:
                 jobs = self._round_jobs(rate_m_per_s, target_s, terrain)
@@ -1129,8 +1365,13 @@ class MDShallowLandslider(Component):
             under = patch.nodes_under(terrain)
             rate = np.where(under >= 0, rate_m_per_s[np.maximum(under, 0)], 0.0)
             speed = float(np.sqrt(patch.model.vx**2 + patch.model.vy**2).max())
-            moving_steps = _MAX_ROUND_STEPS if speed == 0 else int(
-                min(max(cell / (speed * patch.md_dt_s), _MIN_ROUND_STEPS), _MAX_ROUND_STEPS))
+            moving_steps = (
+                _MAX_ROUND_STEPS
+                if speed == 0
+                else int(
+                    min(max(cell / (speed * patch.md_dt_s), _MIN_ROUND_STEPS), _MAX_ROUND_STEPS)
+                )
+            )
             water = cp.WATER_DENSITY * rate * patch.area_m2 * patch.md_dt_s
             jobs.append((patch, water, n_steps, moving_steps))
         return jobs
@@ -1139,8 +1380,10 @@ class MDShallowLandslider(Component):
         if self._client is None:
             models = [burst(p.model, w, n, m) for p, w, n, m in jobs]
         else:
-            futures = [self._client.submit(burst, p.model, w, n, m, pure=False, retries=3)
-                       for p, w, n, m in jobs]
+            futures = [
+                self._client.submit(burst, p.model, w, n, m, pure=False, retries=3)
+                for p, w, n, m in jobs
+            ]
             models = self._client.gather(futures)
         for (patch, _, _, _), model in zip(jobs, models, strict=True):
             patch.model = model
@@ -1198,8 +1441,9 @@ class MDShallowLandslider(Component):
         for patch, nodes in ahead:
             nodes = nodes[seedable[nodes]]
             if nodes.size and patch in self._patches:
-                got = pt.add_nodes(patch, terrain, soil, rules, nodes,
-                                   grid.at_node["landslide__displacement"])
+                got = pt.add_nodes(
+                    patch, terrain, soil, rules, nodes, grid.at_node["landslide__displacement"]
+                )
                 self._ledger.hand_to_blocks(got, grid.dx * grid.dy, entrained=True)
                 seedable[got] = False
 
@@ -1238,15 +1482,18 @@ class MDShallowLandslider(Component):
         # the mean over all of a node's blocks, those that left through an outlet included
         gone = np.isin(patch.gone_origin, origin)
         count = np.bincount(np.concatenate([origin, patch.gone_origin[gone]]), minlength=n)
-        mean_moved = np.bincount(np.concatenate([origin, patch.gone_origin[gone]]),
-                                 weights=np.concatenate([moved, patch.gone_moved_m[gone]]),
-                                 minlength=n)
+        mean_moved = np.bincount(
+            np.concatenate([origin, patch.gone_origin[gone]]),
+            weights=np.concatenate([moved, patch.gone_moved_m[gone]]),
+            minlength=n,
+        )
         nodes = np.flatnonzero(np.bincount(origin, minlength=n))
         disp = at["landslide__displacement"]
         first = np.full(n, np.nan)
         np.fmin.at(first, origin, patch.start_s + patch.model.trigger_time[blocks])
-        disp[origin] = patch.displacement_before[blocks] + (mean_moved / np.maximum(count, 1)
-                                                            )[origin]
+        disp[origin] = (
+            patch.displacement_before[blocks] + (mean_moved / np.maximum(count, 1))[origin]
+        )
         trig = at["landslide__trigger_time"]
         trig[nodes] = np.fmin(trig[nodes], first[nodes])
         at["landslide__failed"][nodes] |= disp[nodes] > self._options.failure_displacement_m

@@ -38,8 +38,7 @@ def wet_friction_coefficient(tan_phi, water_m, wet_ratio, wetting_depth_m):
     return tan_phi * (wet_ratio + (1.0 - wet_ratio) * decay)
 
 
-def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G,
-                     pore_water_m=0.0):
+def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G, pore_water_m=0.0):
     """Infinite-slope factor of safety with the forces of the block rule.
 
     ``FS = (c + (rho* - rho_w h_w) g cos^2(a) mu) / (rho* g cos(a) sin(a))`` with ``rho* =
@@ -172,8 +171,13 @@ class PlaneFrame:
             ux, uy = gx / tan_slope, gy / tan_slope
         else:
             ux, uy = 1.0, 0.0
-        return cls(float(np.mean(x_of_node[nodes])), float(np.mean(y_of_node[nodes])), ux, uy,
-                   1.0 / float(np.sqrt(1.0 + tan_slope**2)))
+        return cls(
+            float(np.mean(x_of_node[nodes])),
+            float(np.mean(y_of_node[nodes])),
+            ux,
+            uy,
+            1.0 / float(np.sqrt(1.0 + tan_slope**2)),
+        )
 
     @property
     def slope_deg(self) -> float:
@@ -191,13 +195,17 @@ class PlaneFrame:
         """Convert plane coordinates ``(x, y)`` to map points ``(X, Y)``."""
         along = np.asarray(x) * self.cos_slope
         y = np.asarray(y)
-        return (self.origin_x + along * self.dir_x - y * self.dir_y,
-                self.origin_y + along * self.dir_y + y * self.dir_x)
+        return (
+            self.origin_x + along * self.dir_x - y * self.dir_y,
+            self.origin_y + along * self.dir_y + y * self.dir_x,
+        )
 
     def in_plane(self, vx_map, vy_map):
         """Components of a map direction in the plane's (downslope, across) basis."""
-        return (vx_map * self.dir_x + vy_map * self.dir_y,
-                -vx_map * self.dir_y + vy_map * self.dir_x)
+        return (
+            vx_map * self.dir_x + vy_map * self.dir_y,
+            -vx_map * self.dir_y + vy_map * self.dir_x,
+        )
 
 
 def node_at(shape, dx, dy, xy_of_lower_left, X, Y):
@@ -233,7 +241,7 @@ def seed_cells(shape, dx, dy, xy_of_lower_left, frame, nodes, per_side):
     ([7.5, 7.5, 12.5, 12.5], [7.5, 12.5, 7.5, 12.5], [4, 4, 4, 4])
     """
     nodes = np.asarray(nodes, dtype=np.int64)
-    offsets = ((np.arange(per_side) + 0.5) / per_side - 0.5)
+    offsets = (np.arange(per_side) + 0.5) / per_side - 0.5
     ox, oy = (a.ravel() for a in np.meshgrid(offsets * dx, offsets * dy, indexing="ij"))
     cx = xy_of_lower_left[0] + (nodes % shape[1]) * dx
     cy = xy_of_lower_left[1] + (nodes // shape[1]) * dy
@@ -260,9 +268,16 @@ def grid_affine_map(shape, dx, dy, xy_of_lower_left, frame, window):
     c0, _, r0, _ = window
     along_x = frame.cos_slope * frame.dir_x
     along_y = frame.cos_slope * frame.dir_y
-    return ((frame.origin_x - xy_of_lower_left[0]) / dx + 0.5, along_x / dx, -frame.dir_y / dx,
-            (frame.origin_y - xy_of_lower_left[1]) / dy + 0.5, along_y / dy, frame.dir_x / dy,
-            float(c0), float(r0))
+    return (
+        (frame.origin_x - xy_of_lower_left[0]) / dx + 0.5,
+        along_x / dx,
+        -frame.dir_y / dx,
+        (frame.origin_y - xy_of_lower_left[1]) / dy + 0.5,
+        along_y / dy,
+        frame.dir_x / dy,
+        float(c0),
+        float(r0),
+    )
 
 
 #: Kinds of node for the blocks: ground, wall (closed nodes and off the grid: never
@@ -333,15 +348,22 @@ class Terrain:
         def per_zone(values, sink):
             return np.where(ground, values[at], np.where(outlet, sink, 0.0))
 
-        layers = np.stack([
-            per_zone(self.mu_s, SINK_FRICTION), per_zone(self.mu_slow, SINK_FRICTION),
-            per_zone(self.mu_d, SINK_FRICTION), per_zone(self.mu_dlow, SINK_FRICTION),
-            per_zone(self.cohesion_pa, SINK_COHESION),
-            np.where(ground, g_t * along, 0.0), np.where(ground, g_t * across, 0.0),
-            np.where(ground, self.g_n[at], G),
-            np.where(kind == WALL, 1.0, np.where(outlet, 2.0, 0.0))])
-        affine = grid_affine_map(self.shape, self.dx, self.dy, self.xy_of_lower_left, frame,
-                                 window)
+        layers = np.stack(
+            [
+                per_zone(self.mu_s, SINK_FRICTION),
+                per_zone(self.mu_slow, SINK_FRICTION),
+                per_zone(self.mu_d, SINK_FRICTION),
+                per_zone(self.mu_dlow, SINK_FRICTION),
+                per_zone(self.cohesion_pa, SINK_COHESION),
+                np.where(ground, g_t * along, 0.0),
+                np.where(ground, g_t * across, 0.0),
+                np.where(ground, self.g_n[at], G),
+                np.where(kind == WALL, 1.0, np.where(outlet, 2.0, 0.0)),
+            ]
+        )
+        affine = grid_affine_map(
+            self.shape, self.dx, self.dy, self.xy_of_lower_left, frame, window
+        )
         return Surface.affine(layers, affine, bounded=True)
 
 
@@ -356,9 +378,22 @@ def uniform_terrain(shape, dx, slope_deg=30.0, mu_s=0.6, cohesion_pa=0.0):
     n = shape[0] * shape[1]
     a = np.radians(slope_deg)
     full = lambda v: np.full(n, float(v))  # noqa: E731
-    return Terrain(tuple(shape), dx, dx, (0.0, 0.0), full(mu_s), full(mu_s), full(mu_s),
-                   full(mu_s), full(cohesion_pa), full(G * np.sin(a)), full(1.0), full(0.0),
-                   full(G * np.cos(a)), np.zeros(n, np.int64))
+    return Terrain(
+        tuple(shape),
+        dx,
+        dx,
+        (0.0, 0.0),
+        full(mu_s),
+        full(mu_s),
+        full(mu_s),
+        full(mu_s),
+        full(cohesion_pa),
+        full(G * np.sin(a)),
+        full(1.0),
+        full(0.0),
+        full(G * np.cos(a)),
+        np.zeros(n, np.int64),
+    )
 
 
 def node_friction(tan_phi, slope_tan, wet_ratio, dynamic_ratio, rheology_mu=None):

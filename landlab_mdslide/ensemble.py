@@ -39,8 +39,10 @@ def _member_list(params, seeds):
     if not all(isinstance(p, Parameters) for p in params):
         raise ValueError("params must be a Parameters or a list of Parameters")
     if len(params) != len(seeds):
-        raise ValueError(f"got {len(params)} parameter sets for {len(seeds)} seeds; give one "
-                         "Parameters or one per seed")
+        raise ValueError(
+            f"got {len(params)} parameter sets for {len(seeds)} seeds; give one "
+            "Parameters or one per seed"
+        )
     if not seeds:
         raise ValueError("an ensemble needs at least one seed")
     return params, seeds
@@ -53,8 +55,10 @@ def _client(client):
     try:
         from dask.distributed import Client
     except ImportError as err:  # pragma: no cover - the extra is not installed
-        raise ImportError("a scheduler address needs dask.distributed: "
-                          "pip install 'landlab_mdslide[distributed]'") from err
+        raise ImportError(
+            "a scheduler address needs dask.distributed: "
+            "pip install 'landlab_mdslide[distributed]'"
+        ) from err
     return Client(client), True
 
 
@@ -94,9 +98,18 @@ def run_ensemble(params, seeds, *, nx, ny, n_steps, record_every=1, client=None)
         if client is None:
             members = [run_member(p, s, **args) for p, s in zip(params, seeds, strict=True)]
         else:
-            futures = [client.submit(run_member, p, s, **args, retries=RETRIES, pure=True,
-                                     key=f"mdslide-member-{k}-{s}-{hash(p) & 0xffffffff:x}")
-                       for k, (p, s) in enumerate(zip(params, seeds, strict=True))]
+            futures = [
+                client.submit(
+                    run_member,
+                    p,
+                    s,
+                    **args,
+                    retries=RETRIES,
+                    pure=True,
+                    key=f"mdslide-member-{k}-{s}-{hash(p) & 0xFFFFFFFF:x}",
+                )
+                for k, (p, s) in enumerate(zip(params, seeds, strict=True))
+            ]
             members = client.gather(futures)
     finally:
         if close:
@@ -115,10 +128,18 @@ def stack_members(members, params, seeds):
     >>> dict(ens.sizes), ens.seed.values.tolist()
     ({'member': 2, 'time': 2, 'block': 8}, [0, 1])
     """
-    ens = xr.concat(members, dim="member", coords="minimal", compat="override",
-                    combine_attrs="drop_conflicts", join="override")
-    coords = {"member": ("member", np.arange(len(members))),
-              "seed": ("member", np.asarray(seeds, dtype=np.int64))}
+    ens = xr.concat(
+        members,
+        dim="member",
+        coords="minimal",
+        compat="override",
+        combine_attrs="drop_conflicts",
+        join="override",
+    )
+    coords = {
+        "member": ("member", np.arange(len(members))),
+        "seed": ("member", np.asarray(seeds, dtype=np.int64)),
+    }
     for f in dataclasses.fields(Parameters):
         coords[f.name] = ("member", np.array([getattr(p, f.name) for p in params]))
     ens = ens.assign_coords(coords)

@@ -11,11 +11,21 @@ from tqdm.auto import tqdm
 from .component import MDShallowLandslider
 
 #: Fields recorded every hour in ``fields.nc``.
-RECORDED = ("soil__depth", "topographic__elevation", "soil_water__depth",
-            "soil__relative_wetness", "landslide__factor_of_safety",
-            "landslide__unstable_mask", "landslide__failed", "landslide__displacement",
-            "landslide__trigger_time", "landslide__erosion", "landslide__deposition",
-            "landslide__cumulative_erosion", "landslide__cumulative_deposition")
+RECORDED = (
+    "soil__depth",
+    "topographic__elevation",
+    "soil_water__depth",
+    "soil__relative_wetness",
+    "landslide__factor_of_safety",
+    "landslide__unstable_mask",
+    "landslide__failed",
+    "landslide__displacement",
+    "landslide__trigger_time",
+    "landslide__erosion",
+    "landslide__deposition",
+    "landslide__cumulative_erosion",
+    "landslide__cumulative_deposition",
+)
 
 
 def load_dem(path, soil_depth_m=1.0):
@@ -76,13 +86,15 @@ def load_dem(path, soil_depth_m=1.0):
     closed = grid.status_at_node == grid.BC_NODE_IS_CLOSED
     if closed.all():
         raise ValueError(f"DEM {path} has no valid cells (all are nodata)")
-    grid.add_field("soil__depth", _soil_depth_at_nodes(soil_depth_m, grid.shape, closed),
-                   at="node")
+    grid.add_field(
+        "soil__depth", _soil_depth_at_nodes(soil_depth_m, grid.shape, closed), at="node"
+    )
     return grid
 
 
-def run_storm(grid, *, rain_mm_per_hr=25.0, storm_hours=8, dry_hours=2, progress=None,
-              **component_kwargs):
+def run_storm(
+    grid, *, rain_mm_per_hr=25.0, storm_hours=8, dry_hours=2, progress=None, **component_kwargs
+):
     """Run ``MDShallowLandslider`` hourly through a storm and a dry spell.
 
     Returns the component and an :class:`xarray.Dataset` of :data:`RECORDED` fields per hour
@@ -100,12 +112,15 @@ def run_storm(grid, *, rain_mm_per_hr=25.0, storm_hours=8, dry_hours=2, progress
     slider = MDShallowLandslider(grid, **component_kwargs)
     frames, hours = [], []
     total = storm_hours + dry_hours
-    for hour in tqdm(range(total), desc="storm", unit="h", disable=progress is False
-                     if progress is not None else None):
+    for hour in tqdm(
+        range(total),
+        desc="storm",
+        unit="h",
+        disable=progress is False if progress is not None else None,
+    ):
         rain[:] = rain_mm_per_hr if hour < storm_hours else 0.0
         slider.run_one_step(3600.0)
-        frames.append({name: grid.at_node[name].reshape(grid.shape).copy()
-                       for name in RECORDED})
+        frames.append({name: grid.at_node[name].reshape(grid.shape).copy() for name in RECORDED})
         hours.append(hour + 1.0)
     return slider, _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours)
 
@@ -119,10 +134,16 @@ def _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours):
         stack = np.stack([f[name] for f in frames])
         if stack.dtype == bool:
             stack = stack.astype(np.int8)
-        data[name] = (("time", "y", "x"), stack,
-                      {"units": info["units"], "long_name": info["doc"].strip()})
-    coords = {"time": ("time", np.asarray(hours), {"units": "h", "long_name": "storm time"}),
-              "y": ("y", y, {"units": "m"}), "x": ("x", x, {"units": "m"})}
+        data[name] = (
+            ("time", "y", "x"),
+            stack,
+            {"units": info["units"], "long_name": info["doc"].strip()},
+        )
+    coords = {
+        "time": ("time", np.asarray(hours), {"units": "h", "long_name": "storm time"}),
+        "y": ("y", y, {"units": "m"}),
+        "x": ("x", x, {"units": "m"}),
+    }
     attrs = {"rain_mm_per_hr": rain_mm_per_hr, "storm_hours": storm_hours}
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -155,9 +176,11 @@ def summarise(grid, slider, fields):
         node = int(np.nanargmin(trig))
         area = slider.drainage_area
         rank = 100.0 * float(np.mean(area[grid.core_nodes] < area[node]))
-        first = (f"first trigger: {trig[node] / 3600.0:.2f} h at x = {grid.x_of_node[node]:.0f} "
-                 f"m, y = {grid.y_of_node[node]:.0f} m, drainage area {area[node]:.0f} m2 "
-                 f"({rank:.0f}th percentile of the core nodes)")
+        first = (
+            f"first trigger: {trig[node] / 3600.0:.2f} h at x = {grid.x_of_node[node]:.0f} "
+            f"m, y = {grid.y_of_node[node]:.0f} m, drainage area {area[node]:.0f} m2 "
+            f"({rank:.0f}th percentile of the core nodes)"
+        )
     else:
         first = "first trigger: none"
     return [
@@ -198,23 +221,35 @@ def write_outputs(grid, slider, fields, out):
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     fields.to_netcdf(out / "fields.nc")
-    change = grid.at_node["landslide__cumulative_deposition"] - \
-        grid.at_node["landslide__cumulative_erosion"]
+    change = (
+        grid.at_node["landslide__cumulative_deposition"]
+        - grid.at_node["landslide__cumulative_erosion"]
+    )
     written = []
     # trigger time is NaN where nothing triggered, FS inf where nothing drives: the helpers
     # draw those as their own colours
-    for name, draw in (("factor_of_safety.png", plot_factor_of_safety_map),
-                       ("trigger_time.png", plot_trigger_time_map)):
+    for name, draw in (
+        ("factor_of_safety.png", plot_factor_of_safety_map),
+        ("trigger_time.png", plot_trigger_time_map),
+    ):
         fig, ax = plt.subplots(figsize=(5, 7))
         draw(grid, ax=ax)
         fig.savefig(out / name, dpi=110, bbox_inches="tight")
         plt.close(fig)
         written.append(out / name)
     maps = {
-        "displacement.png": (grid.at_node["landslide__displacement"], "displacement [m]",
-                             "magma_r", None),
-        "erosion_deposition.png": (change, "deposition - erosion [m]", "RdBu",
-                                   float(np.abs(change).max()) or 1.0),
+        "displacement.png": (
+            grid.at_node["landslide__displacement"],
+            "displacement [m]",
+            "magma_r",
+            None,
+        ),
+        "erosion_deposition.png": (
+            change,
+            "deposition - erosion [m]",
+            "RdBu",
+            float(np.abs(change).max()) or 1.0,
+        ),
     }
     for name, (values, label, cmap, limit) in maps.items():
         fig = plt.figure(figsize=(5, 7))
@@ -224,7 +259,8 @@ def write_outputs(grid, slider, fields, out):
         plt.close(fig)
         written.append(out / name)
     lines = summarise(grid, slider, fields)
-    lines.append("wrote " + ", ".join(str(p) for p in [out / "fields.nc", *written,
-                                                        out / "summary.txt"]))
+    lines.append(
+        "wrote " + ", ".join(str(p) for p in [out / "fields.nc", *written, out / "summary.txt"])
+    )
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     return lines

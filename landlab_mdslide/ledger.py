@@ -102,8 +102,9 @@ class SoilLedger:
 
     def export(self, patch, leaving, cell_area_m2):
         """Blocks ``leaving`` a patch through an outlet: their soil has left the grid."""
-        np.subtract.at(self.dissolved_change_m, patch.origin[leaving],
-                       patch.volume_m3[leaving] / cell_area_m2)
+        np.subtract.at(
+            self.dissolved_change_m, patch.origin[leaving], patch.volume_m3[leaving] / cell_area_m2
+        )
         self.exported_dissolved_m3 += float(patch.volume_m3[leaving].sum())
 
     def dissolve(self, patch, terrain, cell_area_m2):
@@ -115,5 +116,3 @@ class SoilLedger:
         np.add.at(self.dissolved_change_m, under[on], depth)
         np.subtract.at(self.dissolved_change_m, patch.origin, patch.volume_m3 / cell_area_m2)
         self.exported_dissolved_m3 += float(patch.volume_m3[~on].sum())
-
-

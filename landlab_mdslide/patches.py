@@ -117,8 +117,7 @@ def demo_inputs(shape, slope_deg=30.0, depth_m=1.0):
     n = shape[0] * shape[1]
     tan = math.tan(math.radians(slope_deg))
     terrain = cp.uniform_terrain(shape, 10.0, slope_deg=slope_deg)
-    soil = BlockSoil(np.full(n, float(depth_m)), np.full(n, 1800.0), np.zeros(n),
-                     np.full(n, tan))
+    soil = BlockSoil(np.full(n, float(depth_m)), np.full(n, 1800.0), np.zeros(n), np.full(n, tan))
     return terrain, soil, BlockRules(1, 5e6, 2000.0, 0.1, 0.01, 0.05, 0.0, 0.01)
 
 
@@ -134,8 +133,12 @@ def window_of(nodes, shape, margin=WINDOW_MARGIN_CELLS):
     """
     nodes = np.asarray(nodes)
     cols, rows = nodes % shape[1], nodes // shape[1]
-    return (max(int(cols.min()) - margin, -1), min(int(cols.max()) + margin + 1, shape[1] + 1),
-            max(int(rows.min()) - margin, -1), min(int(rows.max()) + margin + 1, shape[0] + 1))
+    return (
+        max(int(cols.min()) - margin, -1),
+        min(int(cols.max()) + margin + 1, shape[1] + 1),
+        max(int(rows.min()) - margin, -1),
+        min(int(rows.max()) + margin + 1, shape[0] + 1),
+    )
 
 
 def union(a, b):
@@ -169,8 +172,9 @@ def interior(window, nodes, shape):
     [False, True, True]
     """
     cols, rows = np.asarray(nodes) % shape[1], np.asarray(nodes) // shape[1]
-    return ((cols > window[0]) & (cols < window[1] - 1) & (rows > window[2])
-            & (rows < window[3] - 1))
+    return (
+        (cols > window[0]) & (cols < window[1] - 1) & (rows > window[2]) & (rows < window[3] - 1)
+    )
 
 
 @dataclass(frozen=True)
@@ -216,10 +220,13 @@ def block_properties(terrain, soil, rules, under):
     cos_node = 1.0 / np.sqrt(1.0 + soil.slope_tan[under] ** 2)
     thickness = depth * cos_node  # normal to the slope: scales the bonds
     return {
-        "mass": mass, "volume": volume, "area": area,
+        "mass": mass,
+        "volume": volume,
+        "area": area,
         "water": cp.WATER_DENSITY * soil.water_m[under] * area,
         "water_ref": cp.WATER_DENSITY * rules.wetting_depth_m * area,
-        "plane_area": area / cos_node, "drag": rules.damping_per_s * mass,
+        "plane_area": area / cos_node,
+        "drag": rules.damping_per_s * mass,
         "stiffness_scale": thickness,
         "turbulence": rules.turbulence_coefficient / np.maximum(depth, 1e-12),
         "dynamic_friction": (terrain.mu_d[under], terrain.mu_dlow[under]),
@@ -245,37 +252,75 @@ def new_patch(terrain, soil, rules, nodes, start_s, dzdx, dzdy, displacement):
     True
     """
     shape = terrain.shape
-    x_of_node = terrain.xy_of_lower_left[0] + (np.arange(shape[0] * shape[1]) % shape[1]) * \
-        terrain.dx
-    y_of_node = terrain.xy_of_lower_left[1] + (np.arange(shape[0] * shape[1]) // shape[1]) * \
-        terrain.dy
+    x_of_node = (
+        terrain.xy_of_lower_left[0] + (np.arange(shape[0] * shape[1]) % shape[1]) * terrain.dx
+    )
+    y_of_node = (
+        terrain.xy_of_lower_left[1] + (np.arange(shape[0] * shape[1]) // shape[1]) * terrain.dy
+    )
     frame = cp.PlaneFrame.of_patch(x_of_node, y_of_node, dzdx, dzdy, nodes)
     spacing = min(terrain.dx, terrain.dy) / rules.per_side
-    x, y, under = cp.seed_cells(shape, terrain.dx, terrain.dy, terrain.xy_of_lower_left, frame,
-                                nodes, rules.per_side)
+    x, y, under = cp.seed_cells(
+        shape, terrain.dx, terrain.dy, terrain.xy_of_lower_left, frame, nodes, rules.per_side
+    )
     props = block_properties(terrain, soil, rules, under)
     window = window_of(nodes, shape)
     surface = terrain.surface(frame, window)
     params = Parameters(
-        slope_deg=frame.slope_deg, g=cp.G, dt=rules.md_dt_s, spacing=spacing,
-        mass_mean=float(props["mass"].mean()), mass_sd=0.0, water_per_step=0.0, w0=0.0,
-        mu_s=float(np.mean(terrain.mu_s[nodes])), mu_slow=float(np.mean(terrain.mu_slow[nodes])),
-        mu_d=float(np.mean(terrain.mu_d[nodes])), mu_dlow=float(np.mean(terrain.mu_dlow[nodes])),
-        friction_sd=0.0, cohesion_mean=float(np.mean(terrain.cohesion_pa[nodes])),
-        cohesion_sd=0.0, zone_size=min(terrain.dx, terrain.dy),
-        stiffness=rules.youngs_modulus_pa * spacing, exponent=1.0,
-        cutoff=math.sqrt(2.0) * spacing, viscosity=0.0,
-        v_threshold=rules.v_threshold_m_per_s)
+        slope_deg=frame.slope_deg,
+        g=cp.G,
+        dt=rules.md_dt_s,
+        spacing=spacing,
+        mass_mean=float(props["mass"].mean()),
+        mass_sd=0.0,
+        water_per_step=0.0,
+        w0=0.0,
+        mu_s=float(np.mean(terrain.mu_s[nodes])),
+        mu_slow=float(np.mean(terrain.mu_slow[nodes])),
+        mu_d=float(np.mean(terrain.mu_d[nodes])),
+        mu_dlow=float(np.mean(terrain.mu_dlow[nodes])),
+        friction_sd=0.0,
+        cohesion_mean=float(np.mean(terrain.cohesion_pa[nodes])),
+        cohesion_sd=0.0,
+        zone_size=min(terrain.dx, terrain.dy),
+        stiffness=rules.youngs_modulus_pa * spacing,
+        exponent=1.0,
+        cutoff=math.sqrt(2.0) * spacing,
+        viscosity=0.0,
+        v_threshold=rules.v_threshold_m_per_s,
+    )
     model = BlockModel(
-        x, y, props["mass"], params, water=props["water"], surface=surface,
-        water_ref=props["water_ref"], area=props["plane_area"], drag=props["drag"],
-        break_force=rules.tensile_strength_pa * spacing, contact_attraction=False,
-        stiffness_scale=props["stiffness_scale"], turbulence=props["turbulence"],
-        dynamic_friction=props["dynamic_friction"], bond_range=bond_range(spacing, frame),
-        contact_damping=rules.contact_damping)
+        x,
+        y,
+        props["mass"],
+        params,
+        water=props["water"],
+        surface=surface,
+        water_ref=props["water_ref"],
+        area=props["plane_area"],
+        drag=props["drag"],
+        break_force=rules.tensile_strength_pa * spacing,
+        contact_attraction=False,
+        stiffness_scale=props["stiffness_scale"],
+        turbulence=props["turbulence"],
+        dynamic_friction=props["dynamic_friction"],
+        bond_range=bond_range(spacing, frame),
+        contact_damping=rules.contact_damping,
+    )
     X0, Y0 = frame.to_map(x, y)
-    return Patch(frame, model, window, under, props["volume"], props["area"], X0, Y0,
-                 start_s, rules.md_dt_s, displacement_before=displacement[under].copy())
+    return Patch(
+        frame,
+        model,
+        window,
+        under,
+        props["volume"],
+        props["area"],
+        X0,
+        Y0,
+        start_s,
+        rules.md_dt_s,
+        displacement_before=displacement[under].copy(),
+    )
 
 
 def bond_range(spacing, frame):
@@ -311,8 +356,9 @@ def add_nodes(patch, terrain, soil, rules, nodes, displacement):
     (4, [18, 26, 19, 27])
     """
     shape = terrain.shape
-    x, y, under = cp.seed_cells(shape, terrain.dx, terrain.dy, terrain.xy_of_lower_left,
-                                patch.frame, nodes, rules.per_side)
+    x, y, under = cp.seed_cells(
+        shape, terrain.dx, terrain.dy, terrain.xy_of_lower_left, patch.frame, nodes, rules.per_side
+    )
     model = patch.model
     spacing = model.params.spacing
     if model.n_blocks:
@@ -329,19 +375,26 @@ def add_nodes(patch, terrain, soil, rules, nodes, displacement):
     share = rules.per_side**2 / count[under]
     for name in ("mass", "volume", "area", "water", "water_ref", "plane_area", "drag"):
         props[name] = props[name] * share
-    model.add_blocks(x, y, props["mass"], water=props["water"], water_ref=props["water_ref"],
-                     area=props["plane_area"], drag=props["drag"],
-                     stiffness_scale=props["stiffness_scale"], turbulence=props["turbulence"],
-                     dynamic_friction=props["dynamic_friction"],
-                     bond_range=bond_range(spacing, patch.frame))
+    model.add_blocks(
+        x,
+        y,
+        props["mass"],
+        water=props["water"],
+        water_ref=props["water_ref"],
+        area=props["plane_area"],
+        drag=props["drag"],
+        stiffness_scale=props["stiffness_scale"],
+        turbulence=props["turbulence"],
+        dynamic_friction=props["dynamic_friction"],
+        bond_range=bond_range(spacing, patch.frame),
+    )
     X0, Y0 = patch.frame.to_map(x, y)
     patch.origin = np.concatenate([patch.origin, under])
     patch.volume_m3 = np.concatenate([patch.volume_m3, props["volume"]])
     patch.area_m2 = np.concatenate([patch.area_m2, props["area"]])
     patch.x0_map = np.concatenate([patch.x0_map, X0])
     patch.y0_map = np.concatenate([patch.y0_map, Y0])
-    patch.displacement_before = np.concatenate([patch.displacement_before,
-                                                displacement[under]])
+    patch.displacement_before = np.concatenate([patch.displacement_before, displacement[under]])
     return np.unique(under)
 
 
@@ -403,8 +456,9 @@ def soak(patch, water_m):
     still = ~model.moving & ~np.isfinite(model.trigger_time)
     model.set_water_rate(0.0)
     base = model._blocks[K.WATER_BASE]
-    base[still] = cp.WATER_DENSITY * np.asarray(water_m)[patch.origin[still]] * \
-        patch.area_m2[still]
+    base[still] = (
+        cp.WATER_DENSITY * np.asarray(water_m)[patch.origin[still]] * patch.area_m2[still]
+    )
 
 
 def merge(host, guest, terrain):
@@ -444,11 +498,23 @@ def merge(host, guest, terrain):
     from .md import _kernels as K
 
     host.model.add_blocks(
-        x, y, blocks[K.MASS], vx=vx, vy=vy, moving=g.moving, trigger_time=trig,
-        water=g.water, water_rate=0.0, water_ref=blocks[K.WATER_REF], area=blocks[K.AREA],
-        drag=blocks[K.DRAG], stiffness_scale=blocks[K.STIFFNESS_SCALE],
+        x,
+        y,
+        blocks[K.MASS],
+        vx=vx,
+        vy=vy,
+        moving=g.moving,
+        trigger_time=trig,
+        water=g.water,
+        water_rate=0.0,
+        water_ref=blocks[K.WATER_REF],
+        area=blocks[K.AREA],
+        drag=blocks[K.DRAG],
+        stiffness_scale=blocks[K.STIFFNESS_SCALE],
         turbulence=blocks[K.TURBULENCE],
-        dynamic_friction=(blocks[K.MU_DYN_DRY], blocks[K.MU_DYN_WET]), bonds=(bi, bj, rest))
+        dynamic_friction=(blocks[K.MU_DYN_DRY], blocks[K.MU_DYN_WET]),
+        bonds=(bi, bj, rest),
+    )
     for name in ("origin", "volume_m3", "area_m2", "x0_map", "y0_map", "displacement_before"):
         setattr(host, name, np.concatenate([getattr(host, name), getattr(guest, name)]))
     host.gone_origin = np.concatenate([host.gone_origin, guest.gone_origin])

@@ -32,8 +32,10 @@ def plot_blocks(ds, time_index=-1, ax=None, size=6.0):
     ax = _axes(ax)
     snap = ds.isel(time=time_index)
     moving = snap.moving.values.astype(bool)
-    for mask, color, label in ((~moving, STATIC_COLOR, "static"),
-                               (moving, MOVING_COLOR, "moving")):
+    for mask, color, label in (
+        (~moving, STATIC_COLOR, "static"),
+        (moving, MOVING_COLOR, "moving"),
+    ):
         ax.scatter(snap.x.values[mask], snap.y.values[mask], s=size, c=color, label=label)
     ax.set_aspect("equal")
     ax.set_xlabel(_label(ds.x))
@@ -77,8 +79,7 @@ def plot_trigger_times(ds, ax=None):
     t = ds.trigger_time.values
     never = ~np.isfinite(t)
     ax.scatter(ds.x0.values[never], ds.y0.values[never], s=6, c="lightgrey", label="never")
-    sc = ax.scatter(ds.x0.values[~never], ds.y0.values[~never], s=6, c=t[~never],
-                    cmap="viridis")
+    sc = ax.scatter(ds.x0.values[~never], ds.y0.values[~never], s=6, c=t[~never], cmap="viridis")
     plt.colorbar(sc, ax=ax, label=_label(ds.trigger_time).replace(" (NaN: never moved)", ""))
     ax.set_aspect("equal")
     ax.set_xlabel(_label(ds.x0))
@@ -104,8 +105,11 @@ def plot_distribution(fit, ax=None, label=None):
     """
     ax = _axes(ax)
     ax.plot(fit.x, fit.y, "o", ms=3, label=label or "histogram")
-    xs = np.linspace(fit.x.min(), fit.x.max(), 200) if fit.kind == "lognormal" else np.geomspace(
-        fit.x.min(), fit.x.max(), 200)
+    xs = (
+        np.linspace(fit.x.min(), fit.x.max(), 200)
+        if fit.kind == "lognormal"
+        else np.geomspace(fit.x.min(), fit.x.max(), 200)
+    )
     coeffs = ", ".join(f"{k} = {v:.4g}" for k, v in fit.coefficients.items())
     ax.plot(xs, fit.curve(xs), "-", label=f"{fit.kind}: {coeffs}\nR² = {fit.goodness['r2']:.3f}")
     if fit.kind != "lognormal":
@@ -134,8 +138,12 @@ def plot_inverse_velocity(forecast, t=None, v=None, ax=None):
             ax.plot(t, 1.0 / np.asarray(v), ".", ms=2, color="0.6", label="1/v (all)")
     ax.plot(forecast.t, forecast.inverse_velocity, ".", ms=3, label="1/v (fitted window)")
     ax.plot(forecast.t, forecast.fitted, "-", label=f"Voight fit, alpha = {forecast.alpha:.2f}")
-    ax.axvline(forecast.t_failure, ls="--", color="k",
-               label=f"forecast t_f = {forecast.t_failure:.1f} ± {forecast.t_failure_sd:.1f}")
+    ax.axvline(
+        forecast.t_failure,
+        ls="--",
+        color="k",
+        label=f"forecast t_f = {forecast.t_failure:.1f} ± {forecast.t_failure_sd:.1f}",
+    )
     ax.set_xlabel("time")
     ax.set_ylabel("1 / mean speed of the moving blocks")
     ax.legend(fontsize="x-small")
@@ -159,8 +167,11 @@ def plot_trigger_time_vs_slope(params, cohesions, slopes_deg=None, ax=None):
     ax = _axes(ax)
     slopes_deg = np.linspace(25.0, 45.0, 81) if slopes_deg is None else np.asarray(slopes_deg)
     for c in cohesions:
-        steps = [analytic_trigger_time(params.mass_mean, params.replace(slope_deg=float(s)),
-                                       cohesion=c) / params.dt for s in slopes_deg]
+        steps = [
+            analytic_trigger_time(params.mass_mean, params.replace(slope_deg=float(s)), cohesion=c)
+            / params.dt
+            for s in slopes_deg
+        ]
         ax.plot(slopes_deg, steps, label=f"c' = {c:g}")
     ax.set_xlabel("slope [degrees]")
     ax.set_ylabel("triggering time [steps]")
@@ -191,8 +202,12 @@ def _extent(grid):
     """Cell-centred pixels: node (r, c) covers its cell, as in ``imshow_grid``."""
     x0, y0 = grid.xy_of_lower_left
     rows, cols = grid.shape
-    return (x0 - 0.5 * grid.dx, x0 + (cols - 0.5) * grid.dx,
-            y0 - 0.5 * grid.dy, y0 + (rows - 0.5) * grid.dy)
+    return (
+        x0 - 0.5 * grid.dx,
+        x0 + (cols - 0.5) * grid.dx,
+        y0 - 0.5 * grid.dy,
+        y0 + (rows - 0.5) * grid.dy,
+    )
 
 
 def _closed(grid):
@@ -206,8 +221,14 @@ def _node_image(ax, grid, values, mask, cmap, norm):
     finite fill (0), never NaN or inf.
     """
     shown = np.ma.masked_array(np.where(mask, 0.0, values), mask=mask, fill_value=np.nan)
-    return ax.imshow(shown.reshape(grid.shape), origin="lower", extent=_extent(grid),
-                     cmap=cmap, norm=norm, interpolation="nearest")
+    return ax.imshow(
+        shown.reshape(grid.shape),
+        origin="lower",
+        extent=_extent(grid),
+        cmap=cmap,
+        norm=norm,
+        interpolation="nearest",
+    )
 
 
 def _overlay(ax, grid, where, color):
@@ -216,8 +237,15 @@ def _overlay(ax, grid, where, color):
 
     cmap = ListedColormap([color]).with_extremes(bad=(0.0, 0.0, 0.0, 0.0))
     layer = np.ma.masked_array(np.zeros(where.size), mask=~where)
-    return ax.imshow(layer.reshape(grid.shape), origin="lower", extent=_extent(grid),
-                     cmap=cmap, vmin=0.0, vmax=1.0, interpolation="nearest")
+    return ax.imshow(
+        layer.reshape(grid.shape),
+        origin="lower",
+        extent=_extent(grid),
+        cmap=cmap,
+        vmin=0.0,
+        vmax=1.0,
+        interpolation="nearest",
+    )
 
 
 def _frame(ax, grid, handles):
@@ -230,8 +258,14 @@ def _frame(ax, grid, handles):
         ax.set_ylabel(f"Y ({units[0]})")
     ax.set_aspect("equal")
     if handles:
-        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.12),
-                  ncol=min(len(handles), 3), fontsize="small", frameon=False)
+        ax.legend(
+            handles=handles,
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.12),
+            ncol=min(len(handles), 3),
+            fontsize="small",
+            frameon=False,
+        )
 
 
 def _swatch(color, label):
@@ -314,8 +348,9 @@ def plot_trigger_time_map(grid, ax=None, units="h", cmap="viridis"):
         handles.append(_swatch(CLOSED_COLOR, "closed node"))
     if triggered.any():
         plt.colorbar(image, ax=ax, label=f"trigger time [{units}]")
-        ax.set_title(f"trigger time: {int(triggered.sum())} of {int((~closed).sum())} "
-                     "nodes triggered")
+        ax.set_title(
+            f"trigger time: {int(triggered.sum())} of {int((~closed).sum())} nodes triggered"
+        )
     else:
         ax.set_title("trigger time: no node triggered")
     _frame(ax, grid, handles)
@@ -397,11 +432,21 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
         rows, cols = grid.shape
         x0, y0 = grid.xy_of_lower_left
         xs, ys = x0 + np.arange(cols) * grid.dx, y0 + np.arange(rows) * grid.dy
-        ax.contour(xs, ys, np.ma.masked_array(clipped, mask=~shown).reshape(grid.shape),
-                   levels=[1.0], colors="k", linewidths=1.0)
+        ax.contour(
+            xs,
+            ys,
+            np.ma.masked_array(clipped, mask=~shown).reshape(grid.shape),
+            levels=[1.0],
+            colors="k",
+            linewidths=1.0,
+        )
         handles.append(Line2D([], [], color="k", lw=1.0, label="FS = 1"))
-    bar = plt.colorbar(image, ax=ax, label="factor of safety",
-                       extend="max" if (fs[shown] > vmax).any() else "neither")
+    bar = plt.colorbar(
+        image,
+        ax=ax,
+        label="factor of safety",
+        extend="max" if (fs[shown] > vmax).any() else "neither",
+    )
     ticks = [v for v in np.linspace(0.0, vmax, int(round(2 * vmax)) + 1) if vmin <= v < vmax]
     ticks = sorted({*ticks, 1.0, vmax} if len(ticks) <= 8 else {vmin, 1.0, vmax})
     bar.set_ticks(ticks)

@@ -19,19 +19,44 @@ VISCOSITIES = (0.05, 0.01, 0.0)
 N_STEPS, CHUNK = 15000, 1000
 #: The paper's Table 1 and Table 2 (its values, as printed).
 PAPER_TABLE1 = {
-    "gaussian": {"sse": 2702, "r2": 0.991, "adj_r2": 0.991, "rmse": 7.583, "a1": 295.3,
-                 "b1": 25.26, "c1": 3.901},
-    "lognormal": {"sse": 1.862, "r2": 1.0, "adj_r2": 1.0, "rmse": 0.331, "a1": 370.4,
-                  "b1": 18.07, "c1": 0.515},
-    "exponential": {"sse": 50.4, "r2": 0.947, "adj_r2": 0.944, "rmse": 1.833, "a": 15.61,
-                    "b": -0.168},
-    "power_law": {"sse": 26.95, "r2": 0.972, "adj_r2": 0.970, "rmse": 1.34, "a": 33.28,
-                  "b": -1.033},
+    "gaussian": {
+        "sse": 2702,
+        "r2": 0.991,
+        "adj_r2": 0.991,
+        "rmse": 7.583,
+        "a1": 295.3,
+        "b1": 25.26,
+        "c1": 3.901,
+    },
+    "lognormal": {
+        "sse": 1.862,
+        "r2": 1.0,
+        "adj_r2": 1.0,
+        "rmse": 0.331,
+        "a1": 370.4,
+        "b1": 18.07,
+        "c1": 0.515,
+    },
+    "exponential": {
+        "sse": 50.4,
+        "r2": 0.947,
+        "adj_r2": 0.944,
+        "rmse": 1.833,
+        "a": 15.61,
+        "b": -0.168,
+    },
+    "power_law": {
+        "sse": 26.95,
+        "r2": 0.972,
+        "adj_r2": 0.970,
+        "rmse": 1.34,
+        "a": 33.28,
+        "b": -1.033,
+    },
 }
 PAPER_TABLE2 = {
     0.05: {"sse": 72.41, "r2": 0.9942, "adj_r2": 0.9937, "rmse": 2.691, "a": 152, "b": -2.508},
-    0.01: {"sse": 26.31, "r2": 0.9816, "adj_r2": 0.9803, "rmse": 1.324, "a": 37.06,
-           "b": -1.485},
+    0.01: {"sse": 26.31, "r2": 0.9816, "adj_r2": 0.9803, "rmse": 1.324, "a": 37.06, "b": -1.485},
     0.0: {"sse": 119.2, "r2": 0.9979, "adj_r2": 0.9976, "rmse": 2.504, "a": 48.33, "b": -1.183},
 }
 
@@ -58,9 +83,16 @@ def _run_experiment(viscosity, seed=0, n_steps=N_STEPS, params=PAPER):
     for _ in range(n_steps // CHUNK):
         ds = model.run(CHUNK, record_every=1)
         rel = an.layer_displacement(ds).values[:, [0, 29]]
-        parts.append((ds.time.values, an.mean_moving_speed(ds).values,
-                      an.mean_kinetic_energy(ds).values, ds.n_started.values,
-                      ds.com_shift.values, rel))
+        parts.append(
+            (
+                ds.time.values,
+                an.mean_moving_speed(ds).values,
+                an.mean_kinetic_energy(ds).values,
+                ds.n_started.values,
+                ds.com_shift.values,
+                rel,
+            )
+        )
         snapshots[float(ds.time.values[-1])] = ds.isel(time=[-1])
     cols = [np.concatenate(c) for c in zip(*parts, strict=True)]
     return _Run(viscosity, *cols, model=model, snapshots=snapshots)
@@ -119,13 +151,23 @@ def _figures(runs, out):
     save(fig, "mean_velocity.png")
 
     fig, axes = plt.subplots(2, 2, figsize=(10, 8), constrained_layout=True)
-    panels = [(runs[0], "gaussian"), (runs[1], "lognormal"), (runs[2], "exponential"),
-              (runs[2], "power_law")]
+    panels = [
+        (runs[0], "gaussian"),
+        (runs[1], "lognormal"),
+        (runs[2], "exponential"),
+        (runs[2], "power_law"),
+    ]
     for ax, (run, kind) in zip(axes.ravel(), panels, strict=True):
         fit = _fit(_ke_samples(run), kind)
         if isinstance(fit, str):
-            ax.text(0.5, 0.5, f"{kind}: no fit\n{fit}", ha="center", transform=ax.transAxes,
-                    fontsize="small")
+            ax.text(
+                0.5,
+                0.5,
+                f"{kind}: no fit\n{fit}",
+                ha="center",
+                transform=ax.transAxes,
+                fontsize="small",
+            )
         else:
             plot.plot_distribution(fit, ax=ax)
         ax.set_title(f"|KE increment|, mu = {run.viscosity}, {kind}", fontsize="small")
@@ -158,22 +200,37 @@ def _figures(runs, out):
     save(fig, "blocks_and_layers.png")
 
     fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
-    plot.plot_trigger_time_vs_slope(PAPER.replace(friction_sd=0.0, cohesion_sd=0.0),
-                                    [0.0, 0.05, 0.1, 0.2], np.linspace(29.0, 45.0, 65), ax=ax)
+    plot.plot_trigger_time_vs_slope(
+        PAPER.replace(friction_sd=0.0, cohesion_sd=0.0),
+        [0.0, 0.05, 0.1, 0.2],
+        np.linspace(29.0, 45.0, 65),
+        ax=ax,
+    )
     save(fig, "trigger_time_vs_slope.png")
 
 
 def _table1(runs):
     samples = [_ke_samples(r) for r in runs]
-    ours = {"gaussian": _fit(samples[0], "gaussian"),
-            "lognormal": _fit(samples[1], "lognormal"),
-            "exponential": _fit(samples[2], "exponential"),
-            "power_law": _fit(samples[2], "power_law")}
-    head = ("| KDE | mu = 0.05 (Gauss) paper | ours | mu = 0.01 (log-normal) paper | ours | "
-            "mu = 0 exponential paper | ours | mu = 0 power law paper | ours |")
+    ours = {
+        "gaussian": _fit(samples[0], "gaussian"),
+        "lognormal": _fit(samples[1], "lognormal"),
+        "exponential": _fit(samples[2], "exponential"),
+        "power_law": _fit(samples[2], "power_law"),
+    }
+    head = (
+        "| KDE | mu = 0.05 (Gauss) paper | ours | mu = 0.01 (log-normal) paper | ours | "
+        "mu = 0 exponential paper | ours | mu = 0 power law paper | ours |"
+    )
     lines = [head, "|" + "---|" * 9]
-    rows = [("SSE", "sse"), ("R-square", "r2"), ("Adj. R-square", "adj_r2"), ("RMSE", "rmse"),
-            ("a1 / a", ("a1", "a")), ("b1 / b", ("b1", "b")), ("c1", ("c1",))]
+    rows = [
+        ("SSE", "sse"),
+        ("R-square", "r2"),
+        ("Adj. R-square", "adj_r2"),
+        ("RMSE", "rmse"),
+        ("a1 / a", ("a1", "a")),
+        ("b1 / b", ("b1", "b")),
+        ("c1", ("c1",)),
+    ]
     for label, key in rows:
         cells = []
         for kind in ("gaussian", "lognormal", "exponential", "power_law"):
@@ -198,12 +255,23 @@ def _table1(runs):
 
 
 def _table2(runs):
-    lines = ["| T_r distribution (power law) | mu = 0.05 paper | ours | mu = 0.01 paper | ours | "
-             "mu = 0 paper | ours |", "|" + "---|" * 7]
-    fits = {r.viscosity: an.fit_distribution(np.diff(np.flatnonzero(r.n_started > 0)),
-                                             "power_law") for r in runs}
-    for label, key in [("SSE", "sse"), ("R-square", "r2"), ("Adj. R-square", "adj_r2"),
-                       ("RMSE", "rmse"), ("a", "a"), ("b", "b")]:
+    lines = [
+        "| T_r distribution (power law) | mu = 0.05 paper | ours | mu = 0.01 paper | ours | "
+        "mu = 0 paper | ours |",
+        "|" + "---|" * 7,
+    ]
+    fits = {
+        r.viscosity: an.fit_distribution(np.diff(np.flatnonzero(r.n_started > 0)), "power_law")
+        for r in runs
+    }
+    for label, key in [
+        ("SSE", "sse"),
+        ("R-square", "r2"),
+        ("Adj. R-square", "adj_r2"),
+        ("RMSE", "rmse"),
+        ("a", "a"),
+        ("b", "b"),
+    ]:
         cells = []
         for mu in VISCOSITIES:
             values = {**fits[mu].goodness, **fits[mu].coefficients}
@@ -235,21 +303,33 @@ def reproduce(out="docs/reproduction", report=None, seed=0):
     table2, fits2 = _table2(runs)
     t_obs, window, forecast, linear = _fukuzono(runs[2])
     if forecast.alpha < 1.01:
-        voight = ("Voight's law with α free runs to its bound α → 1 (exponential rather than "
-                  "finite-time acceleration) and gives no meaningful failure time "
-                  "(the fitted t_f, far beyond the run, is not reported: it depends on the "
-                  "optimiser's path, and so on the numpy and scipy versions)")
+        voight = (
+            "Voight's law with α free runs to its bound α → 1 (exponential rather than "
+            "finite-time acceleration) and gives no meaningful failure time "
+            "(the fitted t_f, far beyond the run, is not reported: it depends on the "
+            "optimiser's path, and so on the numpy and scipy versions)"
+        )
     else:
-        voight = (f"Voight's law with α free forecasts t_f = {forecast.t_failure:.1f} ± "
-                  f"{forecast.t_failure_sd:.1f} with α = {forecast.alpha:.2f} "
-                  f"({100 * (forecast.t_failure / t_obs - 1):+.1f} % from the observed peak)")
+        voight = (
+            f"Voight's law with α free forecasts t_f = {forecast.t_failure:.1f} ± "
+            f"{forecast.t_failure_sd:.1f} with α = {forecast.alpha:.2f} "
+            f"({100 * (forecast.t_failure / t_obs - 1):+.1f} % from the observed peak)"
+        )
     v_max = [float(np.nanmax(r.mean_speed)) for r in runs]
     drag = VISCOSITIES[0] * v_max[0]
     weight = PAPER.mass_mean * PAPER.g * np.cos(PAPER.slope_rad) * PAPER.mu_dlow
     rel = lambda p: p.relative_to(report.parent) if p.is_relative_to(report.parent) else p  # noqa: E731
-    fig = {name: rel(out / name) for name in (
-        "mean_velocity.png", "ke_increments.png", "inter_event_times.png", "fukuzono.png",
-        "blocks_and_layers.png", "trigger_time_vs_slope.png")}
+    fig = {
+        name: rel(out / name)
+        for name in (
+            "mean_velocity.png",
+            "ke_increments.png",
+            "inter_event_times.png",
+            "fukuzono.png",
+            "blocks_and_layers.png",
+            "trigger_time_vs_slope.png",
+        )
+    }
     summary = []
     for r in runs:
         trig = r.model.trigger_time / PAPER.dt
@@ -257,21 +337,38 @@ def reproduce(out="docs/reproduction", report=None, seed=0):
         summary.append(
             f"| {r.viscosity} | {int(np.nanmin(trig))} | {int(np.isfinite(trig).sum())} | "
             f"{int((r.n_started > 0).sum())} | {r.model.n_broken} | {np.nanmax(r.mean_speed):.3f}"
-            f" | {t_star:.2f} | {r.com_shift[-1]:.2f} |")
+            f" | {t_star:.2f} | {r.com_shift[-1]:.2f} |"
+        )
     sens = []
     for r in scaled:
         b = an.fit_distribution(np.diff(np.flatnonzero(r.n_started > 0)), "power_law")
-        sens.append(f"| {r.viscosity:g} | {np.nanmax(r.mean_speed):.3f} | {r.model.n_broken} | "
-                    f"{b.coefficients['b']:.3f} | {b.goodness['r2']:.3f} |")
+        sens.append(
+            f"| {r.viscosity:g} | {np.nanmax(r.mean_speed):.3f} | {r.model.n_broken} | "
+            f"{b.coefficients['b']:.3f} | {b.goodness['r2']:.3f} |"
+        )
     text = REPORT.format(
-        steps=N_STEPS, seed=seed, fig=fig, summary="\n".join(summary),
-        table1="\n".join(table1), matrix="\n".join(matrix), table2="\n".join(table2),
+        steps=N_STEPS,
+        seed=seed,
+        fig=fig,
+        summary="\n".join(summary),
+        table1="\n".join(table1),
+        matrix="\n".join(matrix),
+        table2="\n".join(table2),
         b=[f"{fits2[mu].coefficients['b']:.3f}" for mu in VISCOSITIES],
-        t_obs=t_obs, w0=window[0], w1=window[1], voight=voight,
-        tf_lin=linear.t_failure, err_lin=100 * (linear.t_failure / t_obs - 1),
-        sens="\n".join(sens), floor=KE_NOISE_FLOOR, vmax=[f"{v:.2f}" for v in v_max],
-        drop=100 * (1 - v_max[0] / v_max[2]), drag=drag, friction=weight,
-        ratio=weight / drag)
+        t_obs=t_obs,
+        w0=window[0],
+        w1=window[1],
+        voight=voight,
+        tf_lin=linear.t_failure,
+        err_lin=100 * (linear.t_failure / t_obs - 1),
+        sens="\n".join(sens),
+        floor=KE_NOISE_FLOOR,
+        vmax=[f"{v:.2f}" for v in v_max],
+        drop=100 * (1 - v_max[0] / v_max[2]),
+        drag=drag,
+        friction=weight,
+        ratio=weight / drag,
+    )
     report.write_text(text)
     return report
 

@@ -85,22 +85,34 @@ def routing_of(grid, elevation=None, flow_director="D8"):
     names = ("flow__receiver_node", "flow__upstream_node_order", "drainage_area")
     if elevation is None and all(name in grid.at_node for name in names):
         at = grid.at_node
-        proportions = at["flow__receiver_proportions"] if \
-            "flow__receiver_proportions" in at else None
-        return _routing(grid, at["flow__receiver_node"], proportions,
-                        at["flow__upstream_node_order"], at["drainage_area"])
+        proportions = (
+            at["flow__receiver_proportions"] if "flow__receiver_proportions" in at else None
+        )
+        return _routing(
+            grid,
+            at["flow__receiver_node"],
+            proportions,
+            at["flow__upstream_node_order"],
+            at["drainage_area"],
+        )
     from landlab import RasterModelGrid
     from landlab.components import FlowAccumulator
 
-    copy = RasterModelGrid(grid.shape, xy_spacing=(grid.dx, grid.dy),
-                           xy_of_lower_left=grid.xy_of_lower_left)
+    copy = RasterModelGrid(
+        grid.shape, xy_spacing=(grid.dx, grid.dy), xy_of_lower_left=grid.xy_of_lower_left
+    )
     copy.status_at_node[:] = grid.status_at_node
     z = grid.at_node["topographic__elevation"] if elevation is None else elevation
     copy.add_field("topographic__elevation", np.asarray(z, dtype=float).copy(), at="node")
     FlowAccumulator(copy, flow_director=flow_director).run_one_step()
     at = copy.at_node
-    return _routing(copy, at["flow__receiver_node"], at.get("flow__receiver_proportions"),
-                    at["flow__upstream_node_order"], at["drainage_area"])
+    return _routing(
+        copy,
+        at["flow__receiver_node"],
+        at.get("flow__receiver_proportions"),
+        at["flow__upstream_node_order"],
+        at["drainage_area"],
+    )
 
 
 def _routing(grid, receivers, proportions, upstream_order, drainage_area):
@@ -112,12 +124,18 @@ def _routing(grid, receivers, proportions, upstream_order, drainage_area):
     core = np.zeros(n, dtype=bool)
     core[grid.core_nodes] = True
     order = np.asarray(upstream_order, dtype=np.int64)[::-1]  # Landlab's is downstream first
-    return Routing(order[core[order]], receivers, proportions, core,
-                   np.asarray(drainage_area, dtype=float).copy())
+    return Routing(
+        order[core[order]],
+        receivers,
+        proportions,
+        core,
+        np.asarray(drainage_area, dtype=float).copy(),
+    )
 
 
-def steady_state_wetness(recharge_m_per_s, drainage_area_m2, width_m, transmissivity_m2_per_s,
-                         slope_tan):
+def steady_state_wetness(
+    recharge_m_per_s, drainage_area_m2, width_m, transmissivity_m2_per_s, slope_tan
+):
     """TOPMODEL/SHALSTAB relative wetness ``W = min(1, R a / (T b sin(theta)))``.
 
     ``1`` where nothing drains (flat ground or no transmissivity) and water comes in.
@@ -176,8 +194,19 @@ class WaterBalance:
     stored_start_m3: float = 0.0
 
 
-def drain(unsaturated_m, saturated_m, rate_m_per_s, dt_s, *, depth_m, porosity,
-          conductivity_m_per_s, routing, coefficient_per_s, area_m2):
+def drain(
+    unsaturated_m,
+    saturated_m,
+    rate_m_per_s,
+    dt_s,
+    *,
+    depth_m,
+    porosity,
+    conductivity_m_per_s,
+    routing,
+    coefficient_per_s,
+    area_m2,
+):
     """Run one step of both stores.
 
     Returns ``(u, s, runoff_m, outflow_m3)``: the stores at the end of the step, the runoff
@@ -223,9 +252,17 @@ def drain(unsaturated_m, saturated_m, rate_m_per_s, dt_s, *, depth_m, porosity,
     runoff += infiltration_excess
     recharge = u0 + rate * dt_s - u1 - infiltration_excess
     s1, store_runoff, outflow_m3 = _saturated_step(
-        routing.order, routing.receivers, routing.proportions, core,
-        np.asarray(coefficient_per_s, dtype=float), s0, recharge, capacity - u1,
-        float(dt_s), float(area_m2))
+        routing.order,
+        routing.receivers,
+        routing.proportions,
+        core,
+        np.asarray(coefficient_per_s, dtype=float),
+        s0,
+        recharge,
+        capacity - u1,
+        float(dt_s),
+        float(area_m2),
+    )
     return u1, s1, runoff + store_runoff, outflow_m3
 
 

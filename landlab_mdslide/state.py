@@ -54,12 +54,29 @@ _LEDGER_ARRAYS = ("base_m", "written_m", "dissolved_change_m", "slide_change_m")
 _PATCH_ARRAYS = ("origin", "volume_m3", "area_m2", "x0_map", "y0_map", "displacement_before")
 _GONE_ARRAYS = ("gone_origin", "gone_moved_m")
 _FRAME = ("origin_x", "origin_y", "dir_x", "dir_y", "cos_slope")
-_COMPONENT_ATTRS = ("options", "time_s", "exported_dissolved_m3", "entrained_m3",
-                    "unbooked_m3", "md_dt_s", "sources_done", "n_patches_made", "n_patches",
-                    "water_balance", "warned")
+_COMPONENT_ATTRS = (
+    "options",
+    "time_s",
+    "exported_dissolved_m3",
+    "entrained_m3",
+    "unbooked_m3",
+    "md_dt_s",
+    "sources_done",
+    "n_patches_made",
+    "n_patches",
+    "water_balance",
+    "warned",
+)
 _WATER_ARRAYS = ("water_m", "unsaturated_m", "saturated_m")
-_PATCH_ATTRS = (*(f"frame_{n}" for n in _FRAME), "start_s", "md_dt_s", "had_motion",
-                "window", "slow_for_s", "looked_at_s")
+_PATCH_ATTRS = (
+    *(f"frame_{n}" for n in _FRAME),
+    "start_s",
+    "md_dt_s",
+    "had_motion",
+    "window",
+    "slow_for_s",
+    "looked_at_s",
+)
 _NODE_STATUSES = (0, 1, 2, 3, 4)  # core, fixed value, fixed gradient, looped, closed
 _CHECKED_VALUES = ("status_at_node", "patch_origin", "patch_gone_origin")
 
@@ -93,29 +110,46 @@ def _write_groups(component, path):
     fields = {}
     for name in grid.at_node:
         values = grid.at_node[name]
-        fields[name] = ("node", values.astype(np.int8) if values.dtype == bool else values,
-                        {"is_bool": int(values.dtype == bool)})
+        fields[name] = (
+            "node",
+            values.astype(np.int8) if values.dtype == bool else values,
+            {"is_bool": int(values.dtype == bool)},
+        )
     fields["status_at_node"] = ("node", np.asarray(grid.status_at_node))
-    grid_ds = xr.Dataset(fields, attrs={"shape": list(grid.shape), "dx": grid.dx,
-                                        "dy": grid.dy,
-                                        "xy_of_lower_left": list(grid.xy_of_lower_left)})
+    grid_ds = xr.Dataset(
+        fields,
+        attrs={
+            "shape": list(grid.shape),
+            "dx": grid.dx,
+            "dy": grid.dy,
+            "xy_of_lower_left": list(grid.xy_of_lower_left),
+        },
+    )
     infiltration_last = component._infiltration_last
     ledger = component._ledger
     comp_ds = xr.Dataset(
         {name: ("node", getattr(ledger, name)) for name in _LEDGER_ARRAYS}
         | {name: ("node", getattr(component, f"_{name}")) for name in _WATER_ARRAYS}
         | {"released": ("node", component._released.astype(np.int8))}
-        | ({"infiltration_last": ("node", infiltration_last)}
-           if infiltration_last is not None else {}),
-        attrs={"options": json.dumps(component._opts), "time_s": component._time_s,
-               "exported_dissolved_m3": ledger.exported_dissolved_m3,
-               "entrained_m3": ledger.entrained_m3, "unbooked_m3": ledger.unbooked_m3,
-               "md_dt_s": component._md_dt_s,
-               "sources_done": int(component._sources_done),
-               "n_patches_made": component._n_patches_made,
-               "n_patches": len(component._patches),
-               "water_balance": json.dumps(asdict(component._water_balance)),
-               "warned": json.dumps(sorted(component._warned))})
+        | (
+            {"infiltration_last": ("node", infiltration_last)}
+            if infiltration_last is not None
+            else {}
+        ),
+        attrs={
+            "options": json.dumps(component._opts),
+            "time_s": component._time_s,
+            "exported_dissolved_m3": ledger.exported_dissolved_m3,
+            "entrained_m3": ledger.entrained_m3,
+            "unbooked_m3": ledger.unbooked_m3,
+            "md_dt_s": component._md_dt_s,
+            "sources_done": int(component._sources_done),
+            "n_patches_made": component._n_patches_made,
+            "n_patches": len(component._patches),
+            "water_balance": json.dumps(asdict(component._water_balance)),
+            "warned": json.dumps(sorted(component._warned)),
+        },
+    )
     grid_ds.to_netcdf(path, group="grid", mode="w", engine="netcdf4")
     comp_ds.to_netcdf(path, group="component", mode="a", engine="netcdf4")
     for k, patch in enumerate(component._patches):
@@ -125,11 +159,14 @@ def _write_groups(component, path):
         for name in _GONE_ARRAYS:
             ds[f"patch_{name}"] = ("gone_block", getattr(patch, name))
         ds.attrs.update({f"frame_{n}": getattr(patch.frame, n) for n in _FRAME})
-        ds.attrs.update(start_s=patch.start_s, md_dt_s=patch.md_dt_s,
-                        had_motion=int(patch.had_motion), window=list(patch.window),
-                        slow_for_s=patch.slow_for_s,
-                        looked_at_s=(np.nan if patch.looked_at_s is None
-                                     else patch.looked_at_s))
+        ds.attrs.update(
+            start_s=patch.start_s,
+            md_dt_s=patch.md_dt_s,
+            had_motion=int(patch.had_motion),
+            window=list(patch.window),
+            slow_for_s=patch.slow_for_s,
+            looked_at_s=(np.nan if patch.looked_at_s is None else patch.looked_at_s),
+        )
         ds.to_netcdf(path, group=f"patch_{k}", mode="a", engine="netcdf4")
 
 
@@ -147,6 +184,7 @@ def _seal(path):
 
 
 # ------------------------------------------------------------------------------ checksum
+
 
 def _feed(h, tag, payload=b""):
     """One length-prefixed record, so that no two contents hash the same bytes."""
@@ -245,13 +283,16 @@ def content_digest_of(path):
 
 # ------------------------------------------------------------------------------ checking
 
+
 def _not_readable(path, why):
     return ValueError(f"{path} is not a readable landlab_mdslide state file: {why}")
 
 
 def _inconsistent(path, why):
-    return ValueError(f"{path} is not a consistent landlab_mdslide state file "
-                      f"(damaged, edited, or written for another grid): {why}")
+    return ValueError(
+        f"{path} is not a consistent landlab_mdslide state file "
+        f"(damaged, edited, or written for another grid): {why}"
+    )
 
 
 def _open_image(path):
@@ -276,8 +317,10 @@ def _open_image(path):
 
 
 def _unreadable(path, err):
-    return _not_readable(path, f"netCDF/HDF5 cannot read it, it is damaged or not netCDF-4 "
-                               f"({type(err).__name__}: {err})")
+    return _not_readable(
+        path,
+        f"netCDF/HDF5 cannot read it, it is damaged or not netCDF-4 ({type(err).__name__}: {err})",
+    )
 
 
 def _verify(path, nc):
@@ -286,13 +329,19 @@ def _verify(path, nc):
     try:
         root = nc.ncattrs()
         if "grid" not in nc.groups or "component" not in nc.groups:
-            raise _not_readable(path, "it has no groups 'grid' and 'component' (it was not "
-                                      "written by MDShallowLandslider.save)")
+            raise _not_readable(
+                path,
+                "it has no groups 'grid' and 'component' (it was not "
+                "written by MDShallowLandslider.save)",
+            )
         if FORMAT_ATTR not in root or CHECKSUM_ATTR not in root:
-            raise _not_readable(path, f"it has no checksum (root attributes {FORMAT_ATTR!r}, "
-                                      f"{CHECKSUM_ATTR!r}): written by an older "
-                                      "landlab_mdslide or by another program, it cannot be "
-                                      "verified; save it again")
+            raise _not_readable(
+                path,
+                f"it has no checksum (root attributes {FORMAT_ATTR!r}, "
+                f"{CHECKSUM_ATTR!r}): written by an older "
+                "landlab_mdslide or by another program, it cannot be "
+                "verified; save it again",
+            )
         stored = nc.getncattr(CHECKSUM_ATTR)
         computed = _digest(nc, content)
     except ValueError:
@@ -300,13 +349,17 @@ def _verify(path, nc):
     except Exception as err:  # a damaged variable or attribute
         raise _unreadable(path, err) from err
     if str(stored) != computed:
-        raise ValueError(f"{path} is damaged or was modified after it was written: the "
-                         f"checksum of its content ({computed[:16]}...) does not match the "
-                         f"stored one ({str(stored)[:16]}...)")
+        raise ValueError(
+            f"{path} is damaged or was modified after it was written: the "
+            f"checksum of its content ({computed[:16]}...) does not match the "
+            f"stored one ({str(stored)[:16]}...)"
+        )
     version = content["/"]["attrs"][FORMAT_ATTR]
     if np.ndim(version) or int(version) != FORMAT_VERSION:
-        raise _not_readable(path, f"layout version {version!r}; this landlab_mdslide reads "
-                                  f"version {FORMAT_VERSION}")
+        raise _not_readable(
+            path,
+            f"layout version {version!r}; this landlab_mdslide reads version {FORMAT_VERSION}",
+        )
     _check_layout(path, content)
     return computed
 
@@ -343,19 +396,26 @@ def _var(path, content, group, name, dims=None):
         raise _inconsistent(path, f"group {group.strip('/')!r} has no variable {name!r}")
     got_dims, values = variables[name]
     if dims is not None and got_dims != dims:
-        raise _inconsistent(path, f"{group.strip('/')}/{name} has dimensions {got_dims}, "
-                                  f"expected {dims}")
+        raise _inconsistent(
+            path, f"{group.strip('/')}/{name} has dimensions {got_dims}, expected {dims}"
+        )
     return values
 
 
 def _numbers(path, where, value, count=None, integer=False):
     values = np.atleast_1d(np.asarray(value))
-    if values.dtype.kind not in "iuf" or (count is not None and values.size != count) or \
-            not np.isfinite(values.astype(float)).all() or \
-            (integer and not (values == np.round(values)).all()):
-        raise _inconsistent(path, f"{where} = {value!r} is not "
-                                  f"{'integer' if integer else 'finite'} "
-                                  f"{'number' if count in (None, 1) else f'x{count}'}")
+    if (
+        values.dtype.kind not in "iuf"
+        or (count is not None and values.size != count)
+        or not np.isfinite(values.astype(float)).all()
+        or (integer and not (values == np.round(values)).all())
+    ):
+        raise _inconsistent(
+            path,
+            f"{where} = {value!r} is not "
+            f"{'integer' if integer else 'finite'} "
+            f"{'number' if count in (None, 1) else f'x{count}'}",
+        )
     return values
 
 
@@ -366,29 +426,48 @@ def _node_indices(path, where, values, n_nodes):
     if values.dtype.kind not in "iu":
         raise _inconsistent(path, f"{where} holds {values.dtype} values, not node indices")
     if values.min() < 0 or values.max() >= n_nodes:
-        raise _inconsistent(path, f"{where} holds node indices from {int(values.min())} to "
-                                  f"{int(values.max())}, but the grid has {n_nodes} nodes")
+        raise _inconsistent(
+            path,
+            f"{where} holds node indices from {int(values.min())} to "
+            f"{int(values.max())}, but the grid has {n_nodes} nodes",
+        )
 
 
 def _check_layout(path, content):
     """Everything :func:`read_state` relies on, checked against the saved grid."""
-    shape = _numbers(path, "grid attribute shape", _attr(path, content, "/grid/", "shape"),
-                     count=2, integer=True).astype(int)
+    shape = _numbers(
+        path,
+        "grid attribute shape",
+        _attr(path, content, "/grid/", "shape"),
+        count=2,
+        integer=True,
+    ).astype(int)
     if (shape < 1).any():
         raise _inconsistent(path, f"grid shape {tuple(shape)}")
     for name in ("dx", "dy"):
-        if _numbers(path, f"grid attribute {name}", _attr(path, content, "/grid/", name),
-                    count=1)[0] <= 0:
+        if (
+            _numbers(
+                path, f"grid attribute {name}", _attr(path, content, "/grid/", name), count=1
+            )[0]
+            <= 0
+        ):
             raise _inconsistent(path, f"grid spacing {name} <= 0")
-    _numbers(path, "grid attribute xy_of_lower_left",
-             _attr(path, content, "/grid/", "xy_of_lower_left"), count=2)
+    _numbers(
+        path,
+        "grid attribute xy_of_lower_left",
+        _attr(path, content, "/grid/", "xy_of_lower_left"),
+        count=2,
+    )
     n_nodes = int(shape[0] * shape[1])
     for group in ("/grid/", "/component/"):
         for name, (dims, values) in content[group]["vars"].items():
             if "node" in dims and (dims != ("node",) or values.shape != (n_nodes,)):
-                raise _inconsistent(path, f"{group.strip('/')}/{name} has shape "
-                                          f"{values.shape} on {dims}, but the grid "
-                                          f"{tuple(shape)} has {n_nodes} nodes")
+                raise _inconsistent(
+                    path,
+                    f"{group.strip('/')}/{name} has shape "
+                    f"{values.shape} on {dims}, but the grid "
+                    f"{tuple(shape)} has {n_nodes} nodes",
+                )
     for name in content["/grid/"]["vars"]:
         _var(path, content, "/grid/", name, ("node",))
     status = _var(path, content, "/grid/", "status_at_node", ("node",))
@@ -404,14 +483,21 @@ def _check_layout(path, content):
         raise _inconsistent(path, f"component options are not JSON ({err})") from err
     if not isinstance(options, dict):
         raise _inconsistent(path, "component options are not a mapping")
-    n_patches = int(_numbers(path, "component attribute n_patches",
-                             _attr(path, content, "/component/", "n_patches"), count=1,
-                             integer=True)[0])
+    n_patches = int(
+        _numbers(
+            path,
+            "component attribute n_patches",
+            _attr(path, content, "/component/", "n_patches"),
+            count=1,
+            integer=True,
+        )[0]
+    )
     groups = {g.strip("/") for g in content if g.startswith("/patch_")}
     expected = {f"patch_{k}" for k in range(n_patches)}
     if groups != expected:
-        raise _inconsistent(path, f"n_patches = {n_patches} but the patch groups are "
-                                  f"{sorted(groups)}")
+        raise _inconsistent(
+            path, f"n_patches = {n_patches} but the patch groups are {sorted(groups)}"
+        )
     for k in range(n_patches):
         _check_patch(path, content, f"/patch_{k}/", shape)
 
@@ -421,32 +507,47 @@ def _check_patch(path, content, group, shape):
     name_of = group.strip("/")
     for name in _PATCH_ATTRS:
         _attr(path, content, group, name)
-    arrays = {name: _var(path, content, group, f"patch_{name}", ("patch_block",))
-              for name in _PATCH_ARRAYS}
-    gone = {name: _var(path, content, group, f"patch_{name}", ("gone_block",))
-            for name in _GONE_ARRAYS}
+    arrays = {
+        name: _var(path, content, group, f"patch_{name}", ("patch_block",))
+        for name in _PATCH_ARRAYS
+    }
+    gone = {
+        name: _var(path, content, group, f"patch_{name}", ("gone_block",)) for name in _GONE_ARRAYS
+    }
     n_blocks = _var(path, content, group, "x").shape[-1]
     for name, values in arrays.items():
         if values.shape != (n_blocks,):
-            raise _inconsistent(path, f"{name_of}/patch_{name} has {values.shape} values "
-                                      f"for {n_blocks} blocks")
+            raise _inconsistent(
+                path, f"{name_of}/patch_{name} has {values.shape} values for {n_blocks} blocks"
+            )
     _node_indices(path, f"{name_of}/patch_origin", arrays["origin"], n_nodes)
     _node_indices(path, f"{name_of}/patch_gone_origin", gone["gone_origin"], n_nodes)
-    c0, c1, r0, r1 = _numbers(path, f"{name_of} attribute window",
-                              _attr(path, content, group, "window"), count=4,
-                              integer=True).astype(int)
+    c0, c1, r0, r1 = _numbers(
+        path,
+        f"{name_of} attribute window",
+        _attr(path, content, group, "window"),
+        count=4,
+        integer=True,
+    ).astype(int)
     rows, cols = int(shape[0]), int(shape[1])
     if not (-1 <= c0 < c1 <= cols + 1 and -1 <= r0 < r1 <= rows + 1):
-        raise _inconsistent(path, f"{name_of} window {(c0, c1, r0, r1)} (columns, rows) "
-                                  f"lies off the grid of {rows} x {cols} nodes")
+        raise _inconsistent(
+            path,
+            f"{name_of} window {(c0, c1, r0, r1)} (columns, rows) "
+            f"lies off the grid of {rows} x {cols} nodes",
+        )
     layers = _var(path, content, group, "surface_layers")
     if layers.ndim != 3 or layers.shape[1:] != (c1 - c0, r1 - r0):
-        raise _inconsistent(path, f"{name_of}/surface_layers has shape {layers.shape}, its "
-                                  f"window {(c0, c1, r0, r1)} needs zones "
-                                  f"{(c1 - c0, r1 - r0)}")
+        raise _inconsistent(
+            path,
+            f"{name_of}/surface_layers has shape {layers.shape}, its "
+            f"window {(c0, c1, r0, r1)} needs zones "
+            f"{(c1 - c0, r1 - r0)}",
+        )
 
 
 # ------------------------------------------------------------------------------- reading
+
 
 def read_state(cls, path):
     """Rebuild a component of class ``cls`` on a new grid, as :func:`write_state` saved it.
@@ -471,9 +572,11 @@ def _open_group(nc, group):
 
 def _build(cls, nc):
     g = _open_group(nc, "grid")
-    grid = RasterModelGrid(tuple(int(v) for v in g.attrs["shape"]),
-                           xy_spacing=(float(g.attrs["dx"]), float(g.attrs["dy"])),
-                           xy_of_lower_left=tuple(float(v) for v in g.attrs["xy_of_lower_left"]))
+    grid = RasterModelGrid(
+        tuple(int(v) for v in g.attrs["shape"]),
+        xy_spacing=(float(g.attrs["dx"]), float(g.attrs["dy"])),
+        xy_of_lower_left=tuple(float(v) for v in g.attrs["xy_of_lower_left"]),
+    )
     grid.status_at_node[:] = g["status_at_node"].values
     for name in g.data_vars:
         if name == "status_at_node":
@@ -481,8 +584,12 @@ def _build(cls, nc):
         values = g[name].values
         # a copy: add_field keeps the array it is given, and the constructor writes some
         # fields in place (the factor of safety), which would overwrite the saved values
-        grid.add_field(name, values.astype(bool) if g[name].attrs.get("is_bool")
-                       else values.copy(), at="node", clobber=True)
+        grid.add_field(
+            name,
+            values.astype(bool) if g[name].attrs.get("is_bool") else values.copy(),
+            at="node",
+            clobber=True,
+        )
     c = _open_group(nc, "component")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # it warned when it was made
@@ -508,16 +615,22 @@ def _build(cls, nc):
     for k in range(int(c.attrs["n_patches"])):
         p = _open_group(nc, f"patch_{k}")
         frame = cp.PlaneFrame(*(float(p.attrs[f"frame_{n}"]) for n in _FRAME))
-        arrays = {name: p[f"patch_{name}"].values.copy() for name in _PATCH_ARRAYS
-                  + _GONE_ARRAYS}
-        patches.append(Patch(frame=frame, model=BlockModel.from_state(p),
-                             window=tuple(int(v) for v in p.attrs["window"]),
-                             start_s=float(p.attrs["start_s"]),
-                             md_dt_s=float(p.attrs["md_dt_s"]),
-                             had_motion=bool(p.attrs["had_motion"]),
-                             slow_for_s=float(p.attrs["slow_for_s"]),
-                             looked_at_s=(None if np.isnan(p.attrs["looked_at_s"])
-                                          else float(p.attrs["looked_at_s"])), **arrays))
+        arrays = {name: p[f"patch_{name}"].values.copy() for name in _PATCH_ARRAYS + _GONE_ARRAYS}
+        patches.append(
+            Patch(
+                frame=frame,
+                model=BlockModel.from_state(p),
+                window=tuple(int(v) for v in p.attrs["window"]),
+                start_s=float(p.attrs["start_s"]),
+                md_dt_s=float(p.attrs["md_dt_s"]),
+                had_motion=bool(p.attrs["had_motion"]),
+                slow_for_s=float(p.attrs["slow_for_s"]),
+                looked_at_s=(
+                    None if np.isnan(p.attrs["looked_at_s"]) else float(p.attrs["looked_at_s"])
+                ),
+                **arrays,
+            )
+        )
     component._patches = patches
     # the fields are the saved ones, not recomputed by the constructor
     for name in g.data_vars:

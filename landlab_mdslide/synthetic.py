@@ -6,8 +6,15 @@ import numpy as np
 from landlab import RasterModelGrid
 
 
-def hillslope_hollow(shape=(40, 24), spacing=10.0, steep_deg=32.0, gentle_deg=12.0,
-                     hollow_depth_m=4.0, soil_nose_m=0.5, soil_axis_m=2.0):
+def hillslope_hollow(
+    shape=(40, 24),
+    spacing=10.0,
+    steep_deg=32.0,
+    gentle_deg=12.0,
+    hollow_depth_m=4.0,
+    soil_nose_m=0.5,
+    soil_axis_m=2.0,
+):
     """Build a hillslope with a convergent hollow, steep above and gentle below.
 
     Rows run upslope (north), columns across; the slope faces south (``-y``). The upper
@@ -46,10 +53,20 @@ def hillslope_hollow(shape=(40, 24), spacing=10.0, steep_deg=32.0, gentle_deg=12
     return grid
 
 
-def hollowed_hillslope(shape=(50, 48), spacing=10.0, *, steep_deg=27.0, gentle_deg=12.0,
-                       n_hollows=3, hollow_relief_m=15.0, soil_years=20000.0,
-                       production_m_per_yr=7.7e-5, production_depth_m=0.5,
-                       transport_velocity_m_per_yr=0.01, transport_depth_m=0.5):
+def hollowed_hillslope(
+    shape=(50, 48),
+    spacing=10.0,
+    *,
+    steep_deg=27.0,
+    gentle_deg=12.0,
+    n_hollows=3,
+    hollow_relief_m=15.0,
+    soil_years=20000.0,
+    production_m_per_yr=7.7e-5,
+    production_depth_m=0.5,
+    transport_velocity_m_per_yr=0.01,
+    transport_depth_m=0.5,
+):
     """Build a hillslope of hollows and noses whose soil Landlab grew from bare bedrock.
 
     The profile is the one of :func:`hillslope_hollow` (``gentle_deg`` below, ``steep_deg``
@@ -98,10 +115,16 @@ def hollowed_hillslope(shape=(50, 48), spacing=10.0, *, steep_deg=27.0, gentle_d
     grid.add_field("bedrock__elevation", z.copy(), at="node")
     grid.add_zeros("soil__depth", at="node")
     grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
-    weatherer = ExponentialWeatherer(grid, soil_production_maximum_rate=production_m_per_yr,
-                                     soil_production_decay_depth=production_depth_m)
-    diffuser = DepthDependentDiffuser(grid, soil_transport_velocity=transport_velocity_m_per_yr,
-                                      soil_transport_decay_depth=transport_depth_m)
+    weatherer = ExponentialWeatherer(
+        grid,
+        soil_production_maximum_rate=production_m_per_yr,
+        soil_production_decay_depth=production_depth_m,
+    )
+    diffuser = DepthDependentDiffuser(
+        grid,
+        soil_transport_velocity=transport_velocity_m_per_yr,
+        soil_transport_decay_depth=transport_depth_m,
+    )
     n_steps = 40
     for _ in range(n_steps):
         weatherer.run_one_step()
@@ -123,8 +146,9 @@ def _steep_above_a_break(y, length, break_fraction, steep_deg, gentle_deg):
     return np.interp(y, s, profile)
 
 
-def hollow_and_flanks(shape=(26, 21), spacing=10.0, slope_deg=30.0, channel_length_m=100.0,
-                      soil_depth_m=1.0):
+def hollow_and_flanks(
+    shape=(26, 21), spacing=10.0, slope_deg=30.0, channel_length_m=100.0, soil_depth_m=1.0
+):
     """Planar flanks and a convergent hollow of one slope, draining to a channel.
 
     The elevation is ``tan(slope) d`` with ``d`` the distance to a channel, the segment of
@@ -155,8 +179,7 @@ def hollow_and_flanks(shape=(26, 21), spacing=10.0, slope_deg=30.0, channel_leng
     x_mid = x[(shape[1] // 2)]
     beside = y <= channel_length_m
     distance = np.where(beside, np.abs(x - x_mid), np.hypot(x - x_mid, y - channel_length_m))
-    grid.add_field("topographic__elevation", np.tan(np.radians(slope_deg)) * distance,
-                   at="node")
+    grid.add_field("topographic__elevation", np.tan(np.radians(slope_deg)) * distance, at="node")
     grid.add_full("soil__depth", float(soil_depth_m), at="node")
     grid.set_closed_boundaries_at_grid_edges(True, True, True, True)
     channel = (np.abs(x - x_mid) < 1e-9 * spacing) & beside
@@ -164,13 +187,25 @@ def hollow_and_flanks(shape=(26, 21), spacing=10.0, slope_deg=30.0, channel_leng
     return grid
 
 
-def ridge_and_valley(shape=(1000, 1000), spacing=10.0, *, regional_slope=0.02,
-                     valley_grade=0.1, side_valley_spacing_m=1200.0,
-                     side_valley_relief_m=180.0, relief_modulation=0.5,
-                     relief_wavelength_m=2500.0, meander_m=150.0,
-                     meander_wavelength_m=3000.0, hollow_spacing_m=240.0,
-                     hollow_relief_m=12.0, soil_max_m=1.5, soil_min_m=0.5,
-                     thin_from_deg=20.0, thin_to_deg=50.0):
+def ridge_and_valley(
+    shape=(1000, 1000),
+    spacing=10.0,
+    *,
+    regional_slope=0.02,
+    valley_grade=0.1,
+    side_valley_spacing_m=1200.0,
+    side_valley_relief_m=180.0,
+    relief_modulation=0.5,
+    relief_wavelength_m=2500.0,
+    meander_m=150.0,
+    meander_wavelength_m=3000.0,
+    hollow_spacing_m=240.0,
+    hollow_relief_m=12.0,
+    soil_max_m=1.5,
+    soil_min_m=0.5,
+    thin_from_deg=20.0,
+    thin_to_deg=50.0,
+):
     """Build a catchment of ridges, side valleys, hollows and a main channel, analytically.
 
     Rows run upslope (north, ``+y``), columns across (``x``). The elevation is the sum of
@@ -255,10 +290,12 @@ def ridge_and_valley(shape=(1000, 1000), spacing=10.0, *, regional_slope=0.02,
         raise ValueError(f"spacing must be a finite number > 0, got {spacing!r}")
     if not 0 <= relief_modulation <= 1:
         raise ValueError(f"relief_modulation must lie in [0, 1], got {relief_modulation!r}")
-    for name, value in (("side_valley_spacing_m", side_valley_spacing_m),
-                        ("hollow_spacing_m", hollow_spacing_m),
-                        ("meander_wavelength_m", meander_wavelength_m),
-                        ("relief_wavelength_m", relief_wavelength_m)):
+    for name, value in (
+        ("side_valley_spacing_m", side_valley_spacing_m),
+        ("hollow_spacing_m", hollow_spacing_m),
+        ("meander_wavelength_m", meander_wavelength_m),
+        ("relief_wavelength_m", relief_wavelength_m),
+    ):
         if not value > 0:
             raise ValueError(f"{name} must be > 0, got {value!r}")
     grid = RasterModelGrid((rows, cols), xy_spacing=spacing)
@@ -267,15 +304,15 @@ def ridge_and_valley(shape=(1000, 1000), spacing=10.0, *, regional_slope=0.02,
     width = x[-1]
     across = x - 0.5 * width
     main = valley_grade * width / (2 * np.pi) * (1.0 - np.cos(2 * np.pi * across / width))
-    fade = 1.0 - np.exp(-(across / (0.5 * side_valley_spacing_m)) ** 2)
+    fade = 1.0 - np.exp(-((across / (0.5 * side_valley_spacing_m)) ** 2))
     y_wound = y + meander_m * np.sin(2 * np.pi * x / meander_wavelength_m)
     side = np.abs(np.sin(np.pi * y_wound / side_valley_spacing_m))
     golden = 0.5 * (1.0 + np.sqrt(5.0))  # no two side valleys alike
-    relief = side_valley_relief_m * (1.0 + relief_modulation * np.sin(
-        2 * np.pi * (x + y / golden) / relief_wavelength_m))
+    relief = side_valley_relief_m * (
+        1.0 + relief_modulation * np.sin(2 * np.pi * (x + y / golden) / relief_wavelength_m)
+    )
     hollows = np.abs(np.sin(np.pi * x / hollow_spacing_m)) ** 1.5
-    z = (regional_slope * y + main
-         + fade * (relief * side**1.5 + hollow_relief_m * hollows * side))
+    z = regional_slope * y + main + fade * (relief * side**1.5 + hollow_relief_m * hollows * side)
     grid.add_field("topographic__elevation", z.ravel(), at="node")
     grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
     valid = valid_nodes(grid)

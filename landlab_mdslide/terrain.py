@@ -67,8 +67,9 @@ def surface_gradient(shape, dx, dy, elevation, valid=None):
     dx, dy = _positive_spacing("dx", dx), _positive_spacing("dy", dy)
     z = np.asarray(elevation, dtype=float)
     if z.size != rows * cols:
-        raise ValueError(f"elevation has {z.size} values; shape {(rows, cols)} needs "
-                         f"{rows * cols}")
+        raise ValueError(
+            f"elevation has {z.size} values; shape {(rows, cols)} needs {rows * cols}"
+        )
     z = z.reshape(rows, cols)
     ok = _valid_mask(valid, rows, cols)
     z = np.where(ok, z, 0.0)  # invalid elevations are replaced before any arithmetic
@@ -104,8 +105,7 @@ def _valid_mask(valid, rows, cols):
     if ok.dtype != bool:
         raise ValueError(f"valid must be a boolean node mask, got dtype {ok.dtype}")
     if ok.size != rows * cols:
-        raise ValueError(f"valid has {ok.size} values; shape {(rows, cols)} needs "
-                         f"{rows * cols}")
+        raise ValueError(f"valid has {ok.size} values; shape {(rows, cols)} needs {rows * cols}")
     return ok.reshape(rows, cols)
 
 
@@ -118,8 +118,9 @@ def _gradient_along_rows(z, ok, spacing):
     central = (above - below) / (2.0 * spacing)
     forward = (above - z) / spacing
     backward = (z - below) / spacing
-    return np.select([has_above & has_below, has_above, has_below],
-                     [central, forward, backward], default=0.0)
+    return np.select(
+        [has_above & has_below, has_above, has_below], [central, forward, backward], default=0.0
+    )
 
 
 def valid_nodes(grid):
@@ -208,12 +209,12 @@ def thinned_soil_depth(slope_tan, depth_max_m, depth_min_m, slope_min_deg, slope
     >>> np.round(depth, 3)
     array([1.2 , 0.75, 0.3 , 0.3 ])
     """
-    tan_min, tan_max = _check_thinning(depth_max_m, depth_min_m, slope_min_deg,
-                                       slope_max_deg)
+    tan_min, tan_max = _check_thinning(depth_max_m, depth_min_m, slope_min_deg, slope_max_deg)
     slope = np.asarray(slope_tan, dtype=float)
     if np.any(slope < 0.0):
-        raise ValueError(f"slope_tan must be >= 0 (a gradient magnitude), got minimum "
-                         f"{np.nanmin(slope)}")
+        raise ValueError(
+            f"slope_tan must be >= 0 (a gradient magnitude), got minimum {np.nanmin(slope)}"
+        )
     fraction = np.clip((slope - tan_min) / (tan_max - tan_min), 0.0, 1.0)
     depth = depth_max_m - (depth_max_m - depth_min_m) * fraction
     return depth[()]
@@ -221,17 +222,23 @@ def thinned_soil_depth(slope_tan, depth_max_m, depth_min_m, slope_min_deg, slope
 
 def _check_thinning(depth_max_m, depth_min_m, slope_min_deg, slope_max_deg):
     """Validate :func:`thinned_soil_depth`'s parameters; return the two bound tangents."""
-    values = {"depth_max_m": depth_max_m, "depth_min_m": depth_min_m,
-              "slope_min_deg": slope_min_deg, "slope_max_deg": slope_max_deg}
+    values = {
+        "depth_max_m": depth_max_m,
+        "depth_min_m": depth_min_m,
+        "slope_min_deg": slope_min_deg,
+        "slope_max_deg": slope_max_deg,
+    }
     for name, value in values.items():
         if not (math.isfinite(value) and value >= 0.0):
             raise ValueError(f"{name} must be finite and >= 0, got {value}")
     if depth_min_m > depth_max_m:
-        raise ValueError(f"depth_min_m ({depth_min_m}) must not exceed depth_max_m "
-                         f"({depth_max_m})")
+        raise ValueError(
+            f"depth_min_m ({depth_min_m}) must not exceed depth_max_m ({depth_max_m})"
+        )
     if slope_min_deg >= slope_max_deg:
-        raise ValueError(f"slope_min_deg ({slope_min_deg}) must be below slope_max_deg "
-                         f"({slope_max_deg})")
+        raise ValueError(
+            f"slope_min_deg ({slope_min_deg}) must be below slope_max_deg ({slope_max_deg})"
+        )
     if slope_max_deg >= 90.0:
         raise ValueError(f"slope_max_deg must be below 90 degrees, got {slope_max_deg}")
     return math.tan(math.radians(slope_min_deg)), math.tan(math.radians(slope_max_deg))
@@ -271,20 +278,20 @@ def _check_header(path, text):
     """ValueError for a missing header, DX/DY (non-square cells) or a CELLSIZE <= 0."""
     items = _header_items(text)
     if "dx" in items or "dy" in items:
-        raise ValueError(f"DEM {path} has non-square cell headers (DX {items.get('dx')}, "
-                         f"DY {items.get('dy')}); only square cells (CELLSIZE) are "
-                         "supported")
+        raise ValueError(
+            f"DEM {path} has non-square cell headers (DX {items.get('dx')}, "
+            f"DY {items.get('dy')}); only square cells (CELLSIZE) are "
+            "supported"
+        )
     missing = [key.upper() for key in _REQUIRED_KEYS if key not in items]
     if missing:
-        raise ValueError(f"no valid ESRI ASCII header in {path}: missing "
-                         f"{', '.join(missing)}")
+        raise ValueError(f"no valid ESRI ASCII header in {path}: missing {', '.join(missing)}")
     try:
         cellsize = float(items["cellsize"])
     except ValueError:
         cellsize = math.nan
     if not (math.isfinite(cellsize) and cellsize > 0.0):
-        raise ValueError(f"DEM {path}: CELLSIZE must be a number > 0, got "
-                         f"{items['cellsize']}")
+        raise ValueError(f"DEM {path}: CELLSIZE must be a number > 0, got {items['cellsize']}")
 
 
 def _soil_depth_at_nodes(soil_depth_m, shape, closed):
@@ -293,18 +300,23 @@ def _soil_depth_at_nodes(soil_depth_m, shape, closed):
     try:
         depth = np.asarray(soil_depth_m, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(f"soil_depth_m must be a number or an array of numbers, got "
-                         f"{soil_depth_m!r}") from None
+        raise ValueError(
+            f"soil_depth_m must be a number or an array of numbers, got {soil_depth_m!r}"
+        ) from None
     if depth.ndim == 0:
         depth = np.full(n_nodes, float(depth))
     elif depth.size == n_nodes:
         depth = depth.reshape(-1).copy()
     else:
-        raise ValueError(f"soil_depth_m has {depth.size} values; the DEM has {n_nodes} "
-                         f"nodes ({shape[0]} x {shape[1]})")
+        raise ValueError(
+            f"soil_depth_m has {depth.size} values; the DEM has {n_nodes} "
+            f"nodes ({shape[0]} x {shape[1]})"
+        )
     open_depth = depth[~closed]
     if not (np.all(np.isfinite(open_depth)) and np.all(open_depth >= 0.0)):
-        raise ValueError(f"soil_depth_m must be finite and >= 0 on valid nodes, got "
-                         f"minimum {np.min(open_depth)}")
+        raise ValueError(
+            f"soil_depth_m must be finite and >= 0 on valid nodes, got "
+            f"minimum {np.min(open_depth)}"
+        )
     depth[closed] = 0.0
     return depth

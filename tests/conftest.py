@@ -17,9 +17,20 @@ def uniform_params():
 @pytest.fixture
 def free_params():
     """Pair forces alone: flat, frictionless, cohesionless, inviscid, dry."""
-    return Parameters(slope_deg=0.0, mu_s=0.0, mu_slow=0.0, mu_d=0.0, mu_dlow=0.0,
-                      friction_sd=0.0, cohesion_mean=0.0, cohesion_sd=0.0, viscosity=0.0,
-                      v_threshold=0.0, water_per_step=0.0, stiffness=10.0)
+    return Parameters(
+        slope_deg=0.0,
+        mu_s=0.0,
+        mu_slow=0.0,
+        mu_d=0.0,
+        mu_dlow=0.0,
+        friction_sd=0.0,
+        cohesion_mean=0.0,
+        cohesion_sd=0.0,
+        viscosity=0.0,
+        v_threshold=0.0,
+        water_per_step=0.0,
+        stiffness=10.0,
+    )
 
 
 @pytest.fixture

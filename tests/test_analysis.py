@@ -95,8 +95,10 @@ def test_centre_of_mass_start_time_is_exact():
     x0 = np.array([0.0, 1.0])
     x = np.tile(x0, (8, 1))
     x[2:, 1] += 0.1 * np.arange(1, 7)
-    ds = xr.Dataset({"x": (("time", "block"), x), "x0": ("block", x0),
-                     "mass": ("block", [1.0, 3.0])}, coords={"time": time})
+    ds = xr.Dataset(
+        {"x": (("time", "block"), x), "x0": ("block", x0), "mass": ("block", [1.0, 3.0])},
+        coords={"time": time},
+    )
     # shift = 3 * 0.1 k / 4 > 0.2  <=>  k > 2.67: k = 3, record index 4, t = 5
     assert centre_of_mass_start_time(ds, 0.2) == 5.0
     assert np.isnan(centre_of_mass_start_time(ds, 10.0))
@@ -120,8 +122,10 @@ def test_layer_displacement_locates_a_constructed_fracture():
     ix, iy = np.divmod(np.arange(nx * ny), ny)
     x0 = ix.astype(float)
     x = np.stack([x0, x0 + np.where(ix >= 5, 0.7, 0.0)])  # a crack opens between 4 and 5
-    ds = xr.Dataset({"x": (("time", "block"), x), "x0": ("block", x0),
-                     "y0": ("block", iy.astype(float))}, coords={"time": [0.0, 1.0]})
+    ds = xr.Dataset(
+        {"x": (("time", "block"), x), "x0": ("block", x0), "y0": ("block", iy.astype(float))},
+        coords={"time": [0.0, 1.0]},
+    )
     rel = layer_displacement(ds)
     assert rel.sizes["layer_pair"] == nx - 1
     assert int(np.argmax(rel.isel(time=1).values)) == 4

@@ -7,12 +7,13 @@ from landlab_mdslide import cli
 
 
 def test_paper_command_writes_its_files(tmp_path, capsys):
-    assert cli.main(["paper", "--nx", "20", "--ny", "8", "--steps", "400",
-                     "--out", str(tmp_path)]) == 0
+    assert (
+        cli.main(["paper", "--nx", "20", "--ny", "8", "--steps", "400", "--out", str(tmp_path)])
+        == 0
+    )
     out = capsys.readouterr().out
     assert "first trigger at step" in out
-    for name in ("paper_run.nc", "paper_blocks.png", "paper_mean_velocity.png",
-                 "summary.txt"):
+    for name in ("paper_run.nc", "paper_blocks.png", "paper_mean_velocity.png", "summary.txt"):
         assert (tmp_path / name).stat().st_size > 0
 
 
@@ -24,12 +25,36 @@ def test_run_command_on_a_dem(tmp_path, capsys):
     dem = tmp_path / "slope.asc"
     dem.write_text(esri_ascii.dump(grid, name="topographic__elevation"))
     out = tmp_path / "out"
-    assert cli.main(["run", "--dem", str(dem), "--soil-depth", "1.0", "--rain", "30",
-                     "--hours", "4", "--dry-hours", "1", "--out", str(out)]) == 0
+    assert (
+        cli.main(
+            [
+                "run",
+                "--dem",
+                str(dem),
+                "--soil-depth",
+                "1.0",
+                "--rain",
+                "30",
+                "--hours",
+                "4",
+                "--dry-hours",
+                "1",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     text = capsys.readouterr().out
     assert "failed area" in text and "first trigger" in text
-    for name in ("fields.nc", "factor_of_safety.png", "trigger_time.png", "displacement.png",
-                 "erosion_deposition.png", "summary.txt"):
+    for name in (
+        "fields.nc",
+        "factor_of_safety.png",
+        "trigger_time.png",
+        "displacement.png",
+        "erosion_deposition.png",
+        "summary.txt",
+    ):
         assert (out / name).stat().st_size > 0
     import xarray as xr
 
@@ -43,8 +68,29 @@ def test_bad_option_is_a_clean_error(tmp_path, capsys):
 
 
 def test_sweep_command(tmp_path, capsys):
-    assert cli.main(["sweep", "--param", "viscosity", "0.05", "0", "--seeds", "0", "1",
-                     "--nx", "12", "--ny", "5", "--steps", "300", "--out", str(tmp_path)]) == 0
+    assert (
+        cli.main(
+            [
+                "sweep",
+                "--param",
+                "viscosity",
+                "0.05",
+                "0",
+                "--seeds",
+                "0",
+                "1",
+                "--nx",
+                "12",
+                "--ny",
+                "5",
+                "--steps",
+                "300",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     assert "4 members" in capsys.readouterr().out
     import xarray as xr
 

@@ -22,8 +22,9 @@ def planar(shape=(7, 6), slope_deg=35.0, depth=1.0, rain=20.0):
     return grid
 
 
-def closed_form_fs(slope_deg, depth, water, phi=32.0, c=2000.0, rho=1800.0, ratio=0.8,
-                   wetting=0.05):
+def closed_form_fs(
+    slope_deg, depth, water, phi=32.0, c=2000.0, rho=1800.0, ratio=0.8, wetting=0.05
+):
     a = math.radians(slope_deg)
     mu = math.tan(math.radians(phi)) * (ratio + (1 - ratio) * math.exp(-water / wetting))
     load = rho * depth + 1000.0 * water
@@ -93,8 +94,9 @@ def storm():
 def test_storm_fails_the_steep_part_only(storm):
     grid, slider, depth0, z0, volume0, volumes = storm
     failed = grid.at_node["landslide__failed"]
-    slope_deg = np.degrees(np.arctan(np.hypot(*cp.surface_gradient(grid.shape, grid.dx,
-                                                                   grid.dy, z0))))
+    slope_deg = np.degrees(
+        np.arctan(np.hypot(*cp.surface_gradient(grid.shape, grid.dx, grid.dy, z0)))
+    )
     assert failed.sum() > 20
     assert not (failed & (slope_deg < 20.0)).any()  # the gentle foot holds
     assert (slope_deg[failed] > 24.0).all()
@@ -156,9 +158,14 @@ def test_precipitation_component_feeds_the_rain():
 
     grid = planar(slope_deg=25.0, rain=0.0)
     grid.at_node.pop("rainfall__flux")
-    storms = PrecipitationDistribution(grid, mean_storm_duration=2.0,
-                                       mean_interstorm_duration=6.0, mean_storm_depth=15.0,
-                                       total_t=48.0, random_seed=7)
+    storms = PrecipitationDistribution(
+        grid,
+        mean_storm_duration=2.0,
+        mean_interstorm_duration=6.0,
+        mean_storm_depth=15.0,
+        total_t=48.0,
+        random_seed=7,
+    )
     slider = MDShallowLandslider(grid, hydrology="paper")
     absorbed = 0.0
     for duration_h, intensity_mm_h in storms.yield_storm_interstorm_duration_intensity():
@@ -174,8 +181,9 @@ def test_side_by_side_with_landslide_probability():
     from landlab.components import LandslideProbability
 
     grid = hillslope_hollow()
-    slope = np.hypot(*cp.surface_gradient(grid.shape, grid.dx, grid.dy,
-                                          grid.at_node["topographic__elevation"]))
+    slope = np.hypot(
+        *cp.surface_gradient(grid.shape, grid.dx, grid.dy, grid.at_node["topographic__elevation"])
+    )
     grid.add_field("topographic__slope", slope, at="node")
     grid.add_full("soil__density", 1800.0, at="node")
     grid.add_full("soil__internal_friction_angle", 32.0, at="node")
@@ -191,10 +199,14 @@ def test_side_by_side_with_landslide_probability():
     for _ in range(2):  # wet, before the slide
         slider.run_one_step(3600.0)
     fs = grid.at_node["landslide__factor_of_safety"].copy()
-    ls = LandslideProbability(grid, number_of_iterations=50, seed=3,
-                              groundwater__recharge_distribution="uniform",
-                              groundwater__recharge_min_value=50.0,
-                              groundwater__recharge_max_value=100.0)
+    ls = LandslideProbability(
+        grid,
+        number_of_iterations=50,
+        seed=3,
+        groundwater__recharge_distribution="uniform",
+        groundwater__recharge_min_value=50.0,
+        groundwater__recharge_max_value=100.0,
+    )
     ls.calculate_landslide_probability()
     prob = grid.at_node["landslide__probability_of_failure"]
     core = grid.core_nodes
@@ -235,8 +247,12 @@ def test_save_load_mid_storm_continues_identically(tmp_path):
 def test_mapped_source_area_is_released():
     grid = planar(shape=(10, 8), slope_deg=30.0, rain=0.0)
     ids = grid.add_zeros("mass__wasting_id", at="node", dtype=int)
-    source = (grid.x_of_node < 35) & (grid.x_of_node > 5) & (grid.y_of_node > 25) & (
-        grid.y_of_node < 65)
+    source = (
+        (grid.x_of_node < 35)
+        & (grid.x_of_node > 5)
+        & (grid.y_of_node > 25)
+        & (grid.y_of_node < 65)
+    )
     ids[source] = 1
     slider = MDShallowLandslider(grid)
     assert (grid.at_node["landslide__factor_of_safety"][source] > 1).all()  # stable itself
@@ -312,8 +328,11 @@ def test_rain_at_grid_is_read_and_a_bad_one_rejected():
         grid = planar(rain=0.0)
         grid.at_node.pop("rainfall__flux")
         slider = MDShallowLandslider(grid)
-        grid.add_field("rainfall__flux", 20.0 if where == "grid" else
-                       np.full(grid.number_of_nodes, 20.0), at=where)
+        grid.add_field(
+            "rainfall__flux",
+            20.0 if where == "grid" else np.full(grid.number_of_nodes, 20.0),
+            at=where,
+        )
         slider.run_one_step(3600.0)
         results.append(grid.at_node["soil_water__depth"].copy())
     assert np.array_equal(*results) and results[0].max() > 0.0
@@ -324,8 +343,9 @@ def test_rain_at_grid_is_read_and_a_bad_one_rejected():
 
 def test_float32_inout_field_is_a_field_error_float32_input_is_read():
     grid = planar()
-    grid.add_field("soil__depth", np.ones(grid.number_of_nodes, np.float32), at="node",
-                   clobber=True)
+    grid.add_field(
+        "soil__depth", np.ones(grid.number_of_nodes, np.float32), at="node", clobber=True
+    )
     with pytest.raises(FieldError, match="soil__depth"):
         MDShallowLandslider(grid)
     runs = {}

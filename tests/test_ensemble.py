@@ -20,8 +20,9 @@ SEEDS = [0, 1, 2, 3]
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as c:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as c:
         yield c
 
 
@@ -52,8 +53,7 @@ def test_bad_ensemble_arguments():
 
 @pytest.mark.slow
 def test_cluster_by_address_equals_serial(cluster, serial):
-    _same_bits(run_ensemble(PARAMS, SEEDS, **MEMBERS, client=cluster.scheduler_address),
-               serial)
+    _same_bits(run_ensemble(PARAMS, SEEDS, **MEMBERS, client=cluster.scheduler_address), serial)
 
 
 @pytest.mark.slow
@@ -65,7 +65,8 @@ def test_a_killed_worker_loses_no_member(cluster):
     with distributed.Client(cluster) as client:
         out = []
         runner = threading.Thread(
-            target=lambda: out.append(run_ensemble(params, seeds, **long, client=client)))
+            target=lambda: out.append(run_ensemble(params, seeds, **long, client=client))
+        )
         runner.start()
         deadline = time.time() + 60
         while time.time() < deadline and not any(client.processing().values()):

@@ -23,9 +23,8 @@ def test_force_is_minus_energy_gradient(exponent):
     k, rest, h = 2.5, 1.0, 1e-6
     assert pair_energy(rest, rest, k, exponent) == 0.0
     for r in np.linspace(0.6, 1.9, 14):
-        dU = (pair_energy(r + h, rest, k, exponent) - pair_energy(r - h, rest, k, exponent))
-        assert pair_force(r, rest, k, exponent) == pytest.approx(-dU / (2 * h), rel=1e-6,
-                                                                 abs=1e-9)
+        dU = pair_energy(r + h, rest, k, exponent) - pair_energy(r - h, rest, k, exponent)
+        assert pair_force(r, rest, k, exponent) == pytest.approx(-dU / (2 * h), rel=1e-6, abs=1e-9)
 
 
 def test_energy_b1_is_the_paper_potential():
@@ -37,16 +36,27 @@ def test_energy_b1_is_the_paper_potential():
 def test_unbonded_pair_is_cut_off_inclusively(free_params):
     # two blocks apart: no bond at construction; approach them to just in / just out
     p = free_params
-    for r, inside in [(math.sqrt(2.0), True), (math.sqrt(2.0) * (1 + 1e-6), False),
-                      (1.2, True)]:
+    for r, inside in [(math.sqrt(2.0), True), (math.sqrt(2.0) * (1 + 1e-6), False), (1.2, True)]:
         x, y = np.array([0.0, r]), np.zeros(2)
         fx, fy = np.zeros(2), np.zeros(2)
         no_bonds = np.empty(0, np.int64)
         pairs = (np.array([0]), np.array([1]))
         m = BlockModel(np.array([0.0, 5.0]), np.zeros(2), np.ones(2), p)
-        broken = K.pair_forces(x, y, fx, fy, np.ones(2), no_bonds, no_bonds, np.empty(0),
-                               np.empty(0, np.uint8), *pairs, 1, m._fparams,
-                               np.zeros(4, np.int64))
+        broken = K.pair_forces(
+            x,
+            y,
+            fx,
+            fy,
+            np.ones(2),
+            no_bonds,
+            no_bonds,
+            np.empty(0),
+            np.empty(0, np.uint8),
+            *pairs,
+            1,
+            m._fparams,
+            np.zeros(4, np.int64),
+        )
         assert broken == 0
         expected = pair_force(r, 1.0, p.stiffness, 1.0) if inside else 0.0
         assert fx[1] == pytest.approx(expected) and fx[0] == pytest.approx(-expected)
@@ -71,21 +81,30 @@ def _random_blocks(rng, n=150):
 
 def test_neighbour_search_matches_brute_force(rng):
     x, y = _random_blocks(rng)
-    no_bonds = (np.zeros(x.size + 1, np.int64), np.empty(0, np.int64),
-                np.empty(0, np.int64), np.empty(0, np.uint8))
+    no_bonds = (
+        np.zeros(x.size + 1, np.int64),
+        np.empty(0, np.int64),
+        np.empty(0, np.int64),
+        np.empty(0, np.uint8),
+    )
     for r_max in (0.5, 1.0, 1.7, 3.1):
         out = np.empty(20000, np.int64), np.empty(20000, np.int64)
         count = K.find_pairs(x, y, r_max, *no_bonds, *out)
-        found = {(min(i, j), max(i, j)) for i, j in zip(out[0][:count], out[1][:count],
-                                                        strict=True)}
+        found = {
+            (min(i, j), max(i, j)) for i, j in zip(out[0][:count], out[1][:count], strict=True)
+        }
         assert len(found) == count
         assert found == ref.pairs_within(x, y, r_max)
 
 
 def test_neighbour_search_reports_overflow(rng):
     x, y = _random_blocks(rng)
-    no_bonds = (np.zeros(x.size + 1, np.int64), np.empty(0, np.int64),
-                np.empty(0, np.int64), np.empty(0, np.uint8))
+    no_bonds = (
+        np.zeros(x.size + 1, np.int64),
+        np.empty(0, np.int64),
+        np.empty(0, np.int64),
+        np.empty(0, np.uint8),
+    )
     small = np.empty(3, np.int64), np.empty(3, np.int64)
     assert K.find_pairs(x, y, 1.7, *no_bonds, *small) == len(ref.pairs_within(x, y, 1.7))
 
@@ -99,9 +118,21 @@ def test_kernel_forces_match_reference_and_newton(rng, free_params):
     model._rebuild_pairs()
     fx, fy = np.zeros(x.size), np.zeros(x.size)
     bi, bj, rest, alive = model._bonds[:4]
-    K.pair_forces(model.x, model.y, fx, fy, np.ones(x.size), bi, bj, rest, alive,
-                  *model._pairs,
-                  model._nlist[0], model._fparams, np.zeros(4, np.int64))
+    K.pair_forces(
+        model.x,
+        model.y,
+        fx,
+        fy,
+        np.ones(x.size),
+        bi,
+        bj,
+        rest,
+        alive,
+        *model._pairs,
+        model._nlist[0],
+        model._fparams,
+        np.zeros(4, np.int64),
+    )
     bonds = {(int(i), int(j)): r for i, j, r, a in zip(bi, bj, rest, alive, strict=True) if a}
     rfx, rfy = ref.pair_forces(model.x, model.y, bonds, free_params)
     assert np.abs(fx).max() > 0.1
@@ -112,8 +143,9 @@ def test_kernel_forces_match_reference_and_newton(rng, free_params):
 def test_repulsive_contacts_have_no_attraction(free_params):
     # two unbonded blocks drifting apart through [R, r_c]: attraction only in paper mode
     for attraction, expect_pull in ((True, True), (False, False)):
-        model = BlockModel([0.0, 1.5], [0.0, 0.0], [1.0, 1.0], free_params,
-                           contact_attraction=attraction)
+        model = BlockModel(
+            [0.0, 1.5], [0.0, 0.0], [1.0, 1.0], free_params, contact_attraction=attraction
+        )
         model.x[1] = 1.2
         model._rebuild_pairs()
         model.run(1)

@@ -30,8 +30,9 @@ def test_a_second_run_continues_the_first():
     ds_whole = whole.run(500, record_every=5)
     split = BlockModel.lattice(16, 6, Parameters(), seed=3)
     first, second = split.run(230, record_every=5), split.run(270, record_every=5)
-    joined = xr.concat([first, second], "time", data_vars="minimal", coords="minimal",
-                       compat="override")
+    joined = xr.concat(
+        [first, second], "time", data_vars="minimal", coords="minimal", compat="override"
+    )
     for name in ("x", "y", "vx", "vy", "moving", "kinetic_energy", "n_moving"):
         assert np.array_equal(joined[name].values, ds_whole[name].values)
     assert np.array_equal(split.trigger_time, whole.trigger_time, equal_nan=True)
@@ -67,8 +68,7 @@ def test_bad_block_input_is_rejected(kwargs, match):
     args = dict(x=[0.0, 1.0], y=[0.0, 0.0], mass=[1.0, 1.0], params=Parameters())
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
-        BlockModel(args.pop("x"), args.pop("y"), args.pop("mass"), args.pop("params"),
-                   **args)
+        BlockModel(args.pop("x"), args.pop("y"), args.pop("mass"), args.pop("params"), **args)
 
 
 @pytest.mark.parametrize(("nx", "ny"), [(0, 3), (3, 1.5), (-2, 2)])
@@ -112,9 +112,12 @@ def test_pair_list_grows_when_blocks_crowd(free_params):
     assert n_pairs > 4 * x.size + 16  # it had to grow
     bonded = set(zip(model._bonds[0].tolist(), model._bonds[1].tolist(), strict=True))
     r_list = free_params.cutoff * (1 + CUTOFF_TOLERANCE) + SKIN_FRACTION * free_params.spacing
-    found = {(min(i, j), max(i, j)) for i, j in zip(model._pairs[0][:n_pairs].tolist(),
-                                                    model._pairs[1][:n_pairs].tolist(),
-                                                    strict=True)}
+    found = {
+        (min(i, j), max(i, j))
+        for i, j in zip(
+            model._pairs[0][:n_pairs].tolist(), model._pairs[1][:n_pairs].tolist(), strict=True
+        )
+    }
     assert found == ref.pairs_within(x, y, r_list) - bonded
 
 

@@ -5,12 +5,31 @@ import pytest
 from landlab_mdslide.md import PAPER, Parameters
 
 INVALID = [
-    ("mass_mean", -1.0), ("mass_mean", 0.0), ("mass_sd", -0.1), ("friction_sd", -0.01),
-    ("cohesion_sd", -1.0), ("cohesion_mean", -0.1), ("dt", 0.0), ("dt", -0.01),
-    ("slope_deg", 90.0), ("slope_deg", -1.0), ("slope_deg", 120.0), ("spacing", 0.0),
-    ("cutoff", 0.5), ("zone_size", 0.0), ("exponent", 0.0), ("stiffness", -1.0),
-    ("viscosity", -0.01), ("v_threshold", -1e-3), ("water_per_step", -1e-4), ("w0", -1.0),
-    ("g", -9.81), ("mu_s", -0.1), ("dt", math.nan), ("g", math.inf), ("stiffness", "stiff"),
+    ("mass_mean", -1.0),
+    ("mass_mean", 0.0),
+    ("mass_sd", -0.1),
+    ("friction_sd", -0.01),
+    ("cohesion_sd", -1.0),
+    ("cohesion_mean", -0.1),
+    ("dt", 0.0),
+    ("dt", -0.01),
+    ("slope_deg", 90.0),
+    ("slope_deg", -1.0),
+    ("slope_deg", 120.0),
+    ("spacing", 0.0),
+    ("cutoff", 0.5),
+    ("zone_size", 0.0),
+    ("exponent", 0.0),
+    ("stiffness", -1.0),
+    ("viscosity", -0.01),
+    ("v_threshold", -1e-3),
+    ("water_per_step", -1e-4),
+    ("w0", -1.0),
+    ("g", -9.81),
+    ("mu_s", -0.1),
+    ("dt", math.nan),
+    ("g", math.inf),
+    ("stiffness", "stiff"),
 ]
 
 
@@ -41,9 +60,27 @@ def test_replace_validates_and_attrs_are_flat_floats():
         PAPER.replace(viscosity=-1)
     attrs = PAPER.to_attrs()
     assert set(attrs) == {
-        "slope_deg", "g", "dt", "spacing", "mass_mean", "mass_sd", "water_per_step", "w0",
-        "mu_s", "mu_slow", "mu_d", "mu_dlow", "friction_sd", "cohesion_mean", "cohesion_sd",
-        "zone_size", "stiffness", "exponent", "cutoff", "viscosity", "v_threshold",
+        "slope_deg",
+        "g",
+        "dt",
+        "spacing",
+        "mass_mean",
+        "mass_sd",
+        "water_per_step",
+        "w0",
+        "mu_s",
+        "mu_slow",
+        "mu_d",
+        "mu_dlow",
+        "friction_sd",
+        "cohesion_mean",
+        "cohesion_sd",
+        "zone_size",
+        "stiffness",
+        "exponent",
+        "cutoff",
+        "viscosity",
+        "v_threshold",
     }
     assert all(isinstance(v, float) for v in attrs.values())
 

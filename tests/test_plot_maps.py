@@ -59,9 +59,13 @@ def never_triggered_visible(ax, grid, node):
     data = images[0].get_array()
     bad = images[0].cmap.get_bad()
     finite_or_masked = bool(np.all(np.isfinite(np.ma.getdata(data)) | np.ma.getmaskarray(data)))
-    return (finite_or_masked and np.ma.getmaskarray(data).ravel()[node] and bad[3] > 0
-            and not np.allclose(bad, to_rgba(CLOSED_COLOR))
-            and shows(ax, grid, node, NEVER_TRIGGERED_COLOR))
+    return (
+        finite_or_masked
+        and np.ma.getmaskarray(data).ravel()[node]
+        and bad[3] > 0
+        and not np.allclose(bad, to_rgba(CLOSED_COLOR))
+        and shows(ax, grid, node, NEVER_TRIGGERED_COLOR)
+    )
 
 
 def legend_texts(ax):
@@ -87,8 +91,10 @@ def test_the_checker_rejects_raw_nans_through_imshow_grid():
     # come out in the closed-node colour with a broken colour scale
     grid = small_grid()
     grid.at_node[TRIGGER][[7, 8]] = [3600.0, 7200.0]
-    for values in (grid.at_node[TRIGGER] / 3600.0,
-                   np.ma.masked_invalid(grid.at_node[TRIGGER] / 3600.0)):
+    for values in (
+        grid.at_node[TRIGGER] / 3600.0,
+        np.ma.masked_invalid(grid.at_node[TRIGGER] / 3600.0),
+    ):
         fig = plt.figure()
         imshow_grid(grid, values, cmap="viridis")
         assert not never_triggered_visible(fig.axes[0], grid, 0)

@@ -40,16 +40,20 @@ def source(grid, cols, rows):
 # ------------------------------------------------------------------ release modes
 
 
-@pytest.mark.parametrize(("release", "sources_fail", "screen_fails"),
-                         [("sources", True, False), ("unstable", False, True),
-                          ("both", True, True)])
+@pytest.mark.parametrize(
+    ("release", "sources_fail", "screen_fails"),
+    [("sources", True, False), ("unstable", False, True), ("both", True, True)],
+)
 def test_release_modes(release, sources_fail, screen_fails):
     # left half 20 degrees (stable even wet), a mapped source there; right half 45 degrees,
     # stable dry (FS 1.06) and unstable wet (0.95)
     grid = RasterModelGrid((8, 16), xy_spacing=DX)
     x = grid.x_of_node
-    z = np.where(x < 80, -np.tan(np.radians(20)) * x,
-                 -np.tan(np.radians(20)) * 80 - np.tan(np.radians(45)) * (x - 80))
+    z = np.where(
+        x < 80,
+        -np.tan(np.radians(20)) * x,
+        -np.tan(np.radians(20)) * 80 - np.tan(np.radians(45)) * (x - 80),
+    )
     grid.add_field("topographic__elevation", z + 1000.0, at="node")
     grid.add_full("soil__depth", 0.6, at="node")
     grid.add_full("rainfall__flux", 40.0, at="node")
@@ -142,14 +146,20 @@ def test_nodata_does_not_corrupt_the_gradient_or_the_fs():
 def heterogeneous(shape=(9, 10), seed=11):
     rng = np.random.default_rng(seed)
     grid = RasterModelGrid(shape, xy_spacing=DX)
-    z = 500.0 - 0.65 * grid.x_of_node - 0.2 * grid.y_of_node + rng.normal(0, 1.5,
-                                                                           grid.number_of_nodes)
+    z = (
+        500.0
+        - 0.65 * grid.x_of_node
+        - 0.2 * grid.y_of_node
+        + rng.normal(0, 1.5, grid.number_of_nodes)
+    )
     grid.add_field("topographic__elevation", z, at="node")
     grid.add_field("soil__depth", rng.uniform(0.4, 2.0, grid.number_of_nodes), at="node")
-    grid.add_field("soil__internal_friction_angle",
-                   rng.uniform(25.0, 40.0, grid.number_of_nodes), at="node")
-    grid.add_field("soil__mode_total_cohesion", rng.uniform(0.0, 8000.0, grid.number_of_nodes),
-                   at="node")
+    grid.add_field(
+        "soil__internal_friction_angle", rng.uniform(25.0, 40.0, grid.number_of_nodes), at="node"
+    )
+    grid.add_field(
+        "soil__mode_total_cohesion", rng.uniform(0.0, 8000.0, grid.number_of_nodes), at="node"
+    )
     grid.add_field("soil__density", rng.uniform(1500.0, 2100.0, grid.number_of_nodes), at="node")
     return grid
 
@@ -157,8 +167,9 @@ def heterogeneous(shape=(9, 10), seed=11):
 @pytest.mark.parametrize("blocks_per_cell", [1, 2])
 def test_every_block_reads_its_own_node(blocks_per_cell):
     grid = heterogeneous()
-    slider = MDShallowLandslider(grid, seed_fs=100.0, blocks_per_cell=blocks_per_cell,
-                                 release="unstable")
+    slider = MDShallowLandslider(
+        grid, seed_fs=100.0, blocks_per_cell=blocks_per_cell, release="unstable"
+    )
     fs = grid.at_node["landslide__factor_of_safety"].copy()
     slider._seed_unstable(np.ones(grid.number_of_nodes, bool))
     terrain = slider._terrain()
@@ -177,10 +188,13 @@ def test_isolated_block_on_heterogeneous_ground_triggers_within_one_md_step():
     rain_mm_h = 20.0
     grid.add_full("rainfall__flux", rain_mm_h, at="node")
     grid.at_node["soil__internal_friction_angle"][core] = 33.0
-    slider = MDShallowLandslider(grid, halo_cells=0, seed_fs=100.0, release="unstable",
-                                 hydrology="paper")
-    fs_of = lambda w: slider._fs(np.full(grid.number_of_nodes, w),  # noqa: E731
-                                 grid.at_node["soil__depth"])[core]
+    slider = MDShallowLandslider(
+        grid, halo_cells=0, seed_fs=100.0, release="unstable", hydrology="paper"
+    )
+
+    def fs_of(w):
+        return slider._fs(np.full(grid.number_of_nodes, w), grid.at_node["soil__depth"])[core]
+
     assert fs_of(0.0) > 1.0
     from scipy.optimize import brentq
 
@@ -217,10 +231,12 @@ def test_diffuser_and_slider_loop_finishes_in_seconds():
     grid.add_zeros("soil_production__rate", at="node")
     grid.add_full("rainfall__flux", 30.0, at="node")
     # rates per second (0.1 mm/yr production, 1 mm/yr transport velocity)
-    weatherer = ExponentialWeatherer(grid, soil_production_maximum_rate=3e-12,
-                                     soil_production_decay_depth=0.5)
-    diffuser = DepthDependentDiffuser(grid, soil_transport_velocity=3e-11,
-                                      soil_transport_decay_depth=0.5)
+    weatherer = ExponentialWeatherer(
+        grid, soil_production_maximum_rate=3e-12, soil_production_decay_depth=0.5
+    )
+    diffuser = DepthDependentDiffuser(
+        grid, soil_transport_velocity=3e-11, soil_transport_decay_depth=0.5
+    )
     slider = MDShallowLandslider(grid, update_topography=True)
     start = time.perf_counter()
     for _ in range(6):
@@ -239,8 +255,9 @@ def slope_and_fan(slope_deg=33.0, fan_deg=5.0, rows=9, cols=70, break_col=20):
     grid = RasterModelGrid((rows, cols), xy_spacing=DX)
     x = grid.x_of_node
     xb = break_col * DX
-    z = np.where(x < xb, (xb - x) * np.tan(np.radians(slope_deg)), 0.0) \
-        - x * np.tan(np.radians(fan_deg))
+    z = np.where(x < xb, (xb - x) * np.tan(np.radians(slope_deg)), 0.0) - x * np.tan(
+        np.radians(fan_deg)
+    )
     grid.add_field("topographic__elevation", z + 500.0, at="node")
     grid.add_full("soil__depth", 0.0, at="node")
     grid.set_closed_boundaries_at_grid_edges(False, True, True, True)
@@ -267,8 +284,9 @@ def test_debris_released_on_a_steep_slope_stops_on_a_fan_with_a_real_travel_angl
     H = z0[ids > 0].max() - z0[dep].min()
     far = np.flatnonzero(dep)[np.argmax(grid.x_of_node[dep])]
     top = np.flatnonzero(ids > 0)[np.argmax(z0[ids > 0])]
-    L = math.hypot(grid.x_of_node[far] - grid.x_of_node[top],
-                   grid.y_of_node[far] - grid.y_of_node[top])
+    L = math.hypot(
+        grid.x_of_node[far] - grid.x_of_node[top], grid.y_of_node[far] - grid.y_of_node[top]
+    )
     # deposited on the fan, beyond the slope break
     assert grid.x_of_node[far] > 20 * DX
     # Corominas (1996), debris flows: log10(H/L) = -0.012 - 0.105 log10(V) +- 0.386 (95 %)
@@ -354,8 +372,9 @@ def test_patches_sliding_into_each_other_merge_and_never_overlap():
             d = np.hypot(X[:, None] - X[None, :], Y[:, None] - Y[None, :])
             np.fill_diagonal(d, np.inf)
             assert d.min() > 0.5 * DX  # no two blocks ever overlap
-        merged |= any(ids[p.origin].min() == 1 and ids[p.origin].max() == 2
-                      for p in slider._patches)
+        merged |= any(
+            ids[p.origin].min() == 1 and ids[p.origin].max() == 2 for p in slider._patches
+        )
     assert merged
     assert abs(volume(grid, slider) - v0) < 1e-9 * v0
 
@@ -367,10 +386,12 @@ def test_merged_models_conserve_momentum_in_a_collision():
     soil = pt.BlockSoil(np.full(300, 1.0), np.full(300, 1800.0), np.zeros(300), np.zeros(300))
     disp = np.zeros(300)
     grad = np.zeros(300)
-    left = pt.new_patch(terrain, soil, rules, np.array([130, 131, 160, 161]), 0.0, grad + 0.1,
-                        grad, disp)
-    right = pt.new_patch(terrain, soil, rules, np.array([136, 137, 166, 167]), 0.0, grad,
-                         grad - 0.3, disp)
+    left = pt.new_patch(
+        terrain, soil, rules, np.array([130, 131, 160, 161]), 0.0, grad + 0.1, grad, disp
+    )
+    right = pt.new_patch(
+        terrain, soil, rules, np.array([136, 137, 166, 167]), 0.0, grad, grad - 0.3, disp
+    )
     left.model.vx[:] = 0.0
     for patch, speed in ((left, 3.0), (right, -3.0)):
         vx_map = speed

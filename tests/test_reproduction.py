@@ -13,8 +13,14 @@ COMMITTED = pathlib.Path(__file__).parents[1] / "docs" / "reproduction.md"
 def test_reproduction_report_regenerates_identically(tmp_path):
     report = reproduce(tmp_path / "reproduction")
     assert report == tmp_path / "reproduction.md"
-    for name in ("mean_velocity.png", "ke_increments.png", "inter_event_times.png",
-                 "fukuzono.png", "blocks_and_layers.png", "trigger_time_vs_slope.png"):
+    for name in (
+        "mean_velocity.png",
+        "ke_increments.png",
+        "inter_event_times.png",
+        "fukuzono.png",
+        "blocks_and_layers.png",
+        "trigger_time_vs_slope.png",
+    ):
         assert (tmp_path / "reproduction" / name).stat().st_size > 10_000
         assert (COMMITTED.parent / "reproduction" / name).exists()
     assert report.read_text() == COMMITTED.read_text()

@@ -16,8 +16,9 @@ MM_PER_DAY_AS_MM_PER_HR = 1.0 / 24.0
 def planar(shape=(10, 6), slope_deg=25.0, depth=1.0, open_bottom=True):
     """A plane facing south (-y), its lower edge open, the other edges closed."""
     grid = RasterModelGrid(shape, xy_spacing=10.0)
-    grid.add_field("topographic__elevation",
-                   np.tan(np.radians(slope_deg)) * grid.y_of_node, at="node")
+    grid.add_field(
+        "topographic__elevation", np.tan(np.radians(slope_deg)) * grid.y_of_node, at="node"
+    )
     grid.add_full("soil__depth", depth, at="node")
     grid.set_closed_boundaries_at_grid_edges(True, True, True, not open_bottom)
     return grid
@@ -86,8 +87,9 @@ def test_fs_recovers_towards_dry_after_a_storm_and_a_long_dry_spell():
 @pytest.mark.parametrize("inputs", ["rain", "infiltration"])
 def test_water_volume_balances_in_drained_stored_through_slides(inputs):
     grid = hollow_and_flanks()
-    slider = MDShallowLandslider(grid, conductivity_m_per_s=1e-4, update_topography=True,
-                                 antecedent_recharge_mm_per_day=0.5)
+    slider = MDShallowLandslider(
+        grid, conductivity_m_per_s=1e-4, update_topography=True, antecedent_recharge_mm_per_day=0.5
+    )
     rng = np.random.default_rng(3)
     if inputs == "rain":
         rain = grid.add_zeros("rainfall__flux", at="node")
@@ -187,8 +189,9 @@ def test_the_water_table_weighs_on_the_fs_as_the_closed_form():
     a = np.radians(25.0)
     load = 1800.0 + 1000.0 * water
     mu = np.tan(np.radians(32.0)) * (0.8 + 0.2 * np.exp(-water / 0.05))
-    fs = (2000.0 + (load - 1000.0 * h_w) * 9.80665 * np.cos(a) ** 2 * mu) / \
-        (load * 9.80665 * np.cos(a) * np.sin(a))
+    fs = (2000.0 + (load - 1000.0 * h_w) * 9.80665 * np.cos(a) ** 2 * mu) / (
+        load * 9.80665 * np.cos(a) * np.sin(a)
+    )
     assert np.allclose(at["landslide__factor_of_safety"][core], fs, rtol=1e-12)
 
 
@@ -208,22 +211,28 @@ def test_erosion_and_deposition_are_per_step_totals_are_cumulative():
     for _ in range(3):
         slider.run_one_step(3600.0)
     assert at["landslide__erosion"].max() == 0.0 and at["landslide__deposition"].max() == 0.0
-    assert np.allclose(at["landslide__cumulative_deposition"]
-                       - at["landslide__cumulative_erosion"], net, atol=1e-12)
+    assert np.allclose(
+        at["landslide__cumulative_deposition"] - at["landslide__cumulative_erosion"],
+        net,
+        atol=1e-12,
+    )
 
 
 def _ddd_loop(update_topography):
     from landlab.components import DepthDependentDiffuser
 
-    grid = hollow_and_flanks(shape=(16, 13), channel_length_m=40.0, slope_deg=34.0,
-                             soil_depth_m=1.5)
-    grid.status_at_node[grid.status_at_node == grid.BC_NODE_IS_FIXED_VALUE] = \
-        grid.BC_NODE_IS_CLOSED  # a closed box: no soil may leave
+    grid = hollow_and_flanks(
+        shape=(16, 13), channel_length_m=40.0, slope_deg=34.0, soil_depth_m=1.5
+    )
+    grid.status_at_node[grid.status_at_node == grid.BC_NODE_IS_FIXED_VALUE] = (
+        grid.BC_NODE_IS_CLOSED
+    )  # a closed box: no soil may leave
     z = grid.at_node["topographic__elevation"]
     grid.add_field("bedrock__elevation", z - grid.at_node["soil__depth"], at="node")
     grid.add_zeros("soil_production__rate", at="node")  # no soil is made
-    diffuser = DepthDependentDiffuser(grid, linear_diffusivity=0.01,
-                                      soil_transport_decay_depth=0.5)
+    diffuser = DepthDependentDiffuser(
+        grid, linear_diffusivity=0.01, soil_transport_decay_depth=0.5
+    )
     rain = grid.add_zeros("rainfall__flux", at="node")
     kwargs = {} if update_topography is None else {"update_topography": update_topography}
     slider = MDShallowLandslider(grid, cohesion_pa=1500.0, **kwargs)
@@ -252,8 +261,9 @@ def test_depth_dependent_diffuser_loop_conserves_soil():
     # the scars stay (the diffuser only begins to fill them)
     assert grid.at_node["soil__depth"][scar].mean() < depth0[scar].mean() - 0.5
     z = grid.at_node["topographic__elevation"]
-    assert np.allclose(z, grid.at_node["bedrock__elevation"] + grid.at_node["soil__depth"],
-                       atol=1e-9)
+    assert np.allclose(
+        z, grid.at_node["bedrock__elevation"] + grid.at_node["soil__depth"], atol=1e-9
+    )
 
 
 def test_depth_dependent_diffuser_loop_without_the_surface_warns_and_makes_soil():
@@ -298,12 +308,19 @@ def test_numpy_scalars_are_accepted_for_dt_and_every_keyword():
     for cast in (lambda v: v, np.float32, np.float64):
         grid = planar()
         grid.add_full("rainfall__flux", 20.0, at="node")
-        kwargs = {"cohesion_pa": cast(2000.0), "friction_angle_deg": cast(32.0),
-                  "porosity": cast(0.375), "conductivity_m_per_s": cast(2.0**-15),
-                  "antecedent_recharge_mm_per_day": cast(0.5), "halo_cells": np.int64(1),
-                  "blocks_per_cell": np.int32(1), "update_topography": np.bool_(True),
-                  "release": np.str_("both"), "hydrology": np.str_("topmodel"),
-                  "md_dt_s": cast(0.0078125)}
+        kwargs = {
+            "cohesion_pa": cast(2000.0),
+            "friction_angle_deg": cast(32.0),
+            "porosity": cast(0.375),
+            "conductivity_m_per_s": cast(2.0**-15),
+            "antecedent_recharge_mm_per_day": cast(0.5),
+            "halo_cells": np.int64(1),
+            "blocks_per_cell": np.int32(1),
+            "update_topography": np.bool_(True),
+            "release": np.str_("both"),
+            "hydrology": np.str_("topmodel"),
+            "md_dt_s": cast(0.0078125),
+        }
         slider = MDShallowLandslider(grid, **kwargs)
         for _ in range(3):
             slider.run_one_step(np.int64(3600))
@@ -311,10 +328,16 @@ def test_numpy_scalars_are_accepted_for_dt_and_every_keyword():
     assert np.array_equal(runs[0], runs[1]) and np.array_equal(runs[0], runs[2])
 
 
-@pytest.mark.parametrize("bad", [{"porosity": 0.0}, {"porosity": 1.5},
-                                 {"conductivity_m_per_s": 0.0},
-                                 {"antecedent_recharge_mm_per_day": -1.0},
-                                 {"hydrology": "bucket"}])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        {"porosity": 0.0},
+        {"porosity": 1.5},
+        {"conductivity_m_per_s": 0.0},
+        {"antecedent_recharge_mm_per_day": -1.0},
+        {"hydrology": "bucket"},
+    ],
+)
 def test_bad_hydrology_keywords_are_rejected(bad):
     with pytest.raises(ValueError, match=list(bad)[0]):
         MDShallowLandslider(planar(), **bad)

@@ -72,8 +72,9 @@ def assert_same_state(a, b, tmp_path=None):
         return
     a.save(tmp_path / "again_a.nc")
     b.save(tmp_path / "again_b.nc")
-    assert st.content_digest_of(tmp_path / "again_a.nc") == \
-        st.content_digest_of(tmp_path / "again_b.nc")
+    assert st.content_digest_of(tmp_path / "again_a.nc") == st.content_digest_of(
+        tmp_path / "again_b.nc"
+    )
 
 
 def flipped(data, offset, length=64, mask=0xFF):
@@ -84,6 +85,7 @@ def flipped(data, offset, length=64, mask=0xFF):
 
 
 # --------------------------------------------------------------------------- round trip
+
 
 def test_round_trip_continues_bit_for_bit(tmp_path):
     a = mid_storm(steps=2)
@@ -114,6 +116,7 @@ def test_the_file_carries_its_checksum(saved):
 
 # ------------------------------------------------------------------------ flipped bytes
 
+
 def test_64_flipped_bytes_in_the_middle_fail_to_load(saved, tmp_path):
     path = tmp_path / "flipped.nc"
     path.write_bytes(flipped(saved[1], len(saved[1]) // 2))
@@ -139,10 +142,16 @@ def test_flips_anywhere_fail_or_change_nothing(saved, tmp_path, length, mask):
     outcomes = {"damaged": 0, "unreadable": 0, "unchanged": 0}
     path = tmp_path / "flipped.nc"
     start = 61 if length == 1 else 0  # the single-bit sweep looks at other offsets
-    offsets = [*np.linspace(start, len(data) - length, 32).astype(int),
-               *(data.find(values.astype("<f8").tobytes()) + 8 for values in (
-                   reference.grid.at_node["topographic__elevation"],
-                   reference._patches[0].model.x))]  # and inside two arrays for sure
+    offsets = [
+        *np.linspace(start, len(data) - length, 32).astype(int),
+        *(
+            data.find(values.astype("<f8").tobytes()) + 8
+            for values in (
+                reference.grid.at_node["topographic__elevation"],
+                reference._patches[0].model.x,
+            )
+        ),
+    ]  # and inside two arrays for sure
     for offset in offsets:
         path.write_bytes(flipped(data, int(offset), length, mask))
         try:
@@ -166,6 +175,7 @@ def test_truncated_file_fails_to_load(saved, tmp_path):
 
 # ------------------------------------------------------------------ modified with netCDF4
 
+
 def _set_value(nc):
     nc["grid"]["soil__depth"][5] = 0.5
 
@@ -187,8 +197,9 @@ def _forge_checksum(nc):
     nc.setncattr(st.CHECKSUM_ATTR, "0" * 64)
 
 
-@pytest.mark.parametrize("modify", [_set_value, _set_attr, _add_variable, _set_patch_value,
-                                    _forge_checksum])
+@pytest.mark.parametrize(
+    "modify", [_set_value, _set_attr, _add_variable, _set_patch_value, _forge_checksum]
+)
 def test_a_modified_file_fails_the_checksum(saved, tmp_path, modify):
     path = copy_of(saved, tmp_path)
     with netCDF4.Dataset(path, "a") as nc:
@@ -213,6 +224,7 @@ def test_the_checksum_covers_variables_it_does_not_know(saved, tmp_path):
 
 
 # ------------------------------------------------------------------- foreign or unsound
+
 
 def _rebuild(path, out, replace):
     """A copy of state file ``path`` with some groups replaced: ``{group: Dataset}``."""
@@ -243,8 +255,11 @@ def test_a_patch_from_another_grid_fails_before_any_step(saved, foreign, tmp_pat
         MDShallowLandslider.load(path)
     # even with a checksum that matches (a writer gone wrong), the layout checks catch it
     st._seal(path)
-    with pytest.raises(ValueError, match=r"patch_0/patch_origin holds node indices .* "
-                                         r"the grid has 48 nodes"):
+    with pytest.raises(
+        ValueError,
+        match=r"patch_0/patch_origin holds node indices .* "
+        r"the grid has 48 nodes",
+    ):
         MDShallowLandslider.load(path)
 
 
@@ -275,9 +290,13 @@ def test_files_that_are_no_state_files(tmp_path, saved):
     text.write_text("grid 8 x 6\n")
     legacy = tmp_path / "legacy.nc"  # the groups, no checksum (as saved before it had one)
     st._write_groups(saved[2], legacy)
-    for path, match in ((plain, "no groups 'grid' and 'component'"), (empty, "empty"),
-                        (text, "netCDF/HDF5 cannot read it"), (legacy, "no checksum"),
-                        (tmp_path, "directory")):
+    for path, match in (
+        (plain, "no groups 'grid' and 'component'"),
+        (empty, "empty"),
+        (text, "netCDF/HDF5 cannot read it"),
+        (legacy, "no checksum"),
+        (tmp_path, "directory"),
+    ):
         with pytest.raises(ValueError, match=match) as err:
             MDShallowLandslider.load(path)
         assert str(path) in str(err.value)

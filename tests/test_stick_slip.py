@@ -37,8 +37,16 @@ def test_block_just_above_threshold_moves():
 
 def test_sliding_block_decelerates_sticks_and_never_reverses():
     # slope gentler than the dynamic friction: tan(20 deg) = 0.364 < mu_d = 0.5
-    p = Parameters(slope_deg=20.0, mu_s=0.6, mu_slow=0.6, mu_d=0.5, mu_dlow=0.5,
-                   cohesion_mean=0.0, v_threshold=1e-3, **{**DRY, "viscosity": 0.01})
+    p = Parameters(
+        slope_deg=20.0,
+        mu_s=0.6,
+        mu_slow=0.6,
+        mu_d=0.5,
+        mu_dlow=0.5,
+        cohesion_mean=0.0,
+        v_threshold=1e-3,
+        **{**DRY, "viscosity": 0.01},
+    )
     model = BlockModel([0.0], [0.0], [1.0], p, vx=[2.0], vy=[0.3])
     ds = model.run(3000, record_every=1)
     vx, vy = ds.vx.values[:, 0], ds.vy.values[:, 0]
@@ -51,8 +59,16 @@ def test_sliding_block_decelerates_sticks_and_never_reverses():
 
 
 def test_stopping_distance_of_a_sliding_block():
-    p = Parameters(slope_deg=20.0, mu_s=0.6, mu_slow=0.6, mu_d=0.5, mu_dlow=0.5,
-                   cohesion_mean=0.0, v_threshold=1e-3, **DRY)
+    p = Parameters(
+        slope_deg=20.0,
+        mu_s=0.6,
+        mu_slow=0.6,
+        mu_d=0.5,
+        mu_dlow=0.5,
+        cohesion_mean=0.0,
+        v_threshold=1e-3,
+        **DRY,
+    )
     model = BlockModel([0.0], [0.0], [1.0], p, vx=[2.0])
     model.run(1000, record_every=1000)
     decel = p.g * (p.mu_d * math.cos(p.slope_rad) - math.sin(p.slope_rad))

@@ -14,8 +14,9 @@ def grid():
 
 def _slope_deg(grid):
     valid = valid_nodes(grid)
-    dzdx, dzdy = surface_gradient(grid.shape, grid.dx, grid.dy,
-                                  grid.at_node["topographic__elevation"], valid)
+    dzdx, dzdy = surface_gradient(
+        grid.shape, grid.dx, grid.dy, grid.at_node["topographic__elevation"], valid
+    )
     return np.degrees(np.arctan(np.hypot(dzdx, dzdy)))[grid.core_nodes]
 
 
@@ -30,8 +31,11 @@ def test_lower_edge_open_others_closed(grid):
     status = grid.status_at_node
     inner_bottom = grid.nodes_at_bottom_edge[1:-1]
     assert (status[inner_bottom] == grid.BC_NODE_IS_FIXED_VALUE).all()
-    for edge in (grid.nodes_at_top_edge, grid.nodes_at_left_edge[1:],
-                 grid.nodes_at_right_edge[1:]):  # the lower corners belong to the open edge
+    for edge in (
+        grid.nodes_at_top_edge,
+        grid.nodes_at_left_edge[1:],
+        grid.nodes_at_right_edge[1:],
+    ):  # the lower corners belong to the open edge
         assert (status[edge] == grid.BC_NODE_IS_CLOSED).all()
     assert grid.core_nodes.size == (SHAPE[0] - 2) * (SHAPE[1] - 2)
 
@@ -56,8 +60,9 @@ def test_outlet_is_the_lowest_edge_and_deterministic(grid):
     z = grid.at_node["topographic__elevation"].reshape(SHAPE)
     assert z[0].min() == z.min()  # the channel leaves through the open lower edge
     again = ridge_and_valley(shape=SHAPE, spacing=10.0)
-    assert np.array_equal(again.at_node["topographic__elevation"],
-                          grid.at_node["topographic__elevation"])
+    assert np.array_equal(
+        again.at_node["topographic__elevation"], grid.at_node["topographic__elevation"]
+    )
 
 
 def test_bad_arguments():

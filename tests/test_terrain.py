@@ -17,9 +17,15 @@ def _plane(shape, dx, dy):
 
 def _asc(tmp_path, rows_top_first, *, cellsize="10.0", nodata="-9999", extra=""):
     """An ESRI ASCII file with the given rows (top row first, as the format has them)."""
-    lines = [f"ncols {len(rows_top_first[0])}", f"nrows {len(rows_top_first)}",
-             "xllcorner 0.0", "yllcorner 0.0", f"cellsize {cellsize}",
-             f"nodata_value {nodata}", *extra.splitlines()]
+    lines = [
+        f"ncols {len(rows_top_first[0])}",
+        f"nrows {len(rows_top_first)}",
+        "xllcorner 0.0",
+        "yllcorner 0.0",
+        f"cellsize {cellsize}",
+        f"nodata_value {nodata}",
+        *extra.splitlines(),
+    ]
     lines += [" ".join(str(v) for v in row) for row in rows_top_first]
     path = tmp_path / "dem.asc"
     path.write_text("\n".join(lines) + "\n")
@@ -27,8 +33,9 @@ def _asc(tmp_path, rows_top_first, *, cellsize="10.0", nodata="-9999", extra="")
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
-@pytest.mark.parametrize(("shape", "dx", "dy"), [((6, 9), 10.0, 10.0), ((5, 3), 2.5, 7.0),
-                                                 ((2, 2), 1.0, 3.0)])
+@pytest.mark.parametrize(
+    ("shape", "dx", "dy"), [((6, 9), 10.0, 10.0), ((5, 3), 2.5, 7.0), ((2, 2), 1.0, 3.0)]
+)
 def test_gradient_matches_numpy_on_all_valid_grids(seed, shape, dx, dy):
     z = np.random.default_rng(seed).normal(100.0, 5.0, size=shape[0] * shape[1])
     expect_dzdy, expect_dzdx = np.gradient(z.reshape(shape), dy, dx)
@@ -110,13 +117,16 @@ def test_one_sided_difference_uses_the_single_valid_neighbour():
     np.testing.assert_array_equal(dzdx, [1.0, 2.0, 3.0, 0.0, 0.0])
 
 
-@pytest.mark.parametrize(("kwargs", "word"), [
-    ({"shape": (3, 3), "dx": 0.0}, "dx"),
-    ({"shape": (3, 3), "dy": -1.0}, "dy"),
-    ({"shape": (3, 4)}, "elevation"),
-    ({"shape": (3, 3), "valid": np.ones(9)}, "valid"),
-    ({"shape": (3, 3), "valid": np.ones(8, dtype=bool)}, "valid"),
-])
+@pytest.mark.parametrize(
+    ("kwargs", "word"),
+    [
+        ({"shape": (3, 3), "dx": 0.0}, "dx"),
+        ({"shape": (3, 3), "dy": -1.0}, "dy"),
+        ({"shape": (3, 4)}, "elevation"),
+        ({"shape": (3, 3), "valid": np.ones(9)}, "valid"),
+        ({"shape": (3, 3), "valid": np.ones(8, dtype=bool)}, "valid"),
+    ],
+)
 def test_gradient_rejects_bad_input(kwargs, word):
     args = {"dx": 1.0, "dy": 1.0, "elevation": np.zeros(9), "valid": None} | kwargs
     with pytest.raises(ValueError, match=word):
@@ -137,15 +147,15 @@ def test_valid_nodes_drops_closed_edges_and_nan():
     assert valid_nodes(grid).dtype == bool
 
 
-THIN = {"depth_max_m": 1.2, "depth_min_m": 0.3, "slope_min_deg": 10.0,
-        "slope_max_deg": 45.0}
+THIN = {"depth_max_m": 1.2, "depth_min_m": 0.3, "slope_min_deg": 10.0, "slope_max_deg": 45.0}
 
 
 def test_thinned_soil_depth_endpoints_and_plateaus():
     tan_min, tan_max = np.tan(np.radians([10.0, 45.0]))
     slopes = [0.0, 0.5 * tan_min, tan_min, tan_max, 1.5 * tan_max, 10.0]
-    np.testing.assert_allclose(thinned_soil_depth(slopes, **THIN),
-                               [1.2, 1.2, 1.2, 0.3, 0.3, 0.3], rtol=1e-12)
+    np.testing.assert_allclose(
+        thinned_soil_depth(slopes, **THIN), [1.2, 1.2, 1.2, 0.3, 0.3, 0.3], rtol=1e-12
+    )
 
 
 def test_thinned_soil_depth_midpoint_is_linear_in_the_tangent():
@@ -164,19 +174,23 @@ def test_thinned_soil_depth_is_monotone_and_bounded():
     assert depth.shape == slopes.shape
     assert np.all(np.diff(depth) <= 0.0) and np.any(np.diff(depth) < 0.0)
     assert depth.min() == pytest.approx(0.3) and depth.max() == pytest.approx(1.2)
-    np.testing.assert_array_equal(thinned_soil_depth(slopes.reshape(3, 101), **THIN),
-                                  depth.reshape(3, 101))
+    np.testing.assert_array_equal(
+        thinned_soil_depth(slopes.reshape(3, 101), **THIN), depth.reshape(3, 101)
+    )
 
 
-@pytest.mark.parametrize(("change", "word"), [
-    ({"depth_min_m": 1.5}, "depth_min_m"),
-    ({"depth_min_m": -0.1}, "depth_min_m"),
-    ({"depth_max_m": np.nan}, "depth_max_m"),
-    ({"slope_min_deg": 45.0}, "slope_min_deg"),
-    ({"slope_min_deg": 50.0}, "slope_min_deg"),
-    ({"slope_min_deg": -5.0}, "slope_min_deg"),
-    ({"slope_max_deg": 90.0}, "slope_max_deg"),
-])
+@pytest.mark.parametrize(
+    ("change", "word"),
+    [
+        ({"depth_min_m": 1.5}, "depth_min_m"),
+        ({"depth_min_m": -0.1}, "depth_min_m"),
+        ({"depth_max_m": np.nan}, "depth_max_m"),
+        ({"slope_min_deg": 45.0}, "slope_min_deg"),
+        ({"slope_min_deg": 50.0}, "slope_min_deg"),
+        ({"slope_min_deg": -5.0}, "slope_min_deg"),
+        ({"slope_max_deg": 90.0}, "slope_max_deg"),
+    ],
+)
 def test_thinned_soil_depth_rejects_bad_parameters(change, word):
     with pytest.raises(ValueError, match=word) as info:
         thinned_soil_depth(0.5, **(THIN | change))
@@ -190,9 +204,7 @@ def test_thinned_soil_depth_rejects_negative_slopes():
 
 def test_load_dem_closes_nodata_and_zeroes_their_soil(tmp_path):
     # top row first: nodes at the top-left and bottom-right corners and one inside are nodata
-    path = _asc(tmp_path, [[-9999, 13, 14, 15],
-                           [20, -9999, 22, 23],
-                           [30, 31, 32, -9999]])
+    path = _asc(tmp_path, [[-9999, 13, 14, 15], [20, -9999, 22, 23], [30, 31, 32, -9999]])
     grid = load_dem(path, soil_depth_m=0.8)
     assert grid.shape == (3, 4) and grid.dx == 10.0
     nodata = np.zeros(grid.shape, dtype=bool)
@@ -261,8 +273,7 @@ def test_load_dem_rejects_bad_cellsize(tmp_path, cellsize):
 
 def test_load_dem_rejects_non_square_cells(tmp_path):
     path = tmp_path / "dxdy.asc"
-    path.write_text("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ndx 10.0\ndy 5.0\n"
-                    "1 2\n3 4\n")
+    path.write_text("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ndx 10.0\ndy 5.0\n1 2\n3 4\n")
     with pytest.raises(ValueError, match="non-square") as info:
         load_dem(path)
     assert "10.0" in str(info.value) and "5.0" in str(info.value)

@@ -71,13 +71,21 @@ def test_quiescent_skip_with_frozen_pair_forces_matches_stepping():
     # block 1 is kicked downslope, stretches its bond to block 0 and sticks: all is quiet
     # with a non-zero bond force, until the rain weakens block 0 enough for that force to
     # pull it loose. The skip must find that step exactly.
-    p = Parameters(mu_s=0.8, mu_slow=0.6, mu_d=0.75, mu_dlow=0.75, friction_sd=0.0,
-                   cohesion_sd=0.0, stiffness=4.0)
+    p = Parameters(
+        mu_s=0.8,
+        mu_slow=0.6,
+        mu_d=0.75,
+        mu_dlow=0.75,
+        friction_sd=0.0,
+        cohesion_sd=0.0,
+        stiffness=4.0,
+    )
     alone = analytic_trigger_time(1.0, p)
     out = []
     for skip in (True, False):
-        model = BlockModel([0.0, 1.0], [0.0, 0.0], [1.0, 1.0], p, vx=[0.0, 1.0],
-                           quiescent_skip=skip)
+        model = BlockModel(
+            [0.0, 1.0], [0.0, 0.0], [1.0, 1.0], p, vx=[0.0, 1.0], quiescent_skip=skip
+        )
         out.append(model.run(1000, record_every=1).drop_attrs())
     moving = out[1].n_moving.values
     quiet = int(np.argmax(moving == 0))

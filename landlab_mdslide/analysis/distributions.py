@@ -60,10 +60,18 @@ def power_law(x, a, b):
     return a * np.power(x, b)
 
 
-_MODELS = {"gaussian": gaussian, "lognormal": gaussian, "exponential": exponential,
-           "power_law": power_law}
-_NAMES = {"gaussian": ("a1", "b1", "c1"), "lognormal": ("a1", "b1", "c1"),
-          "exponential": ("a", "b"), "power_law": ("a", "b")}
+_MODELS = {
+    "gaussian": gaussian,
+    "lognormal": gaussian,
+    "exponential": exponential,
+    "power_law": power_law,
+}
+_NAMES = {
+    "gaussian": ("a1", "b1", "c1"),
+    "lognormal": ("a1", "b1", "c1"),
+    "exponential": ("a", "b"),
+    "power_law": ("a", "b"),
+}
 
 
 def goodness_of_fit(y, y_fit, n_params):
@@ -88,8 +96,12 @@ def goodness_of_fit(y, y_fit, n_params):
     sse = float(np.sum((y - y_fit) ** 2))
     sst = float(np.sum((y - y.mean()) ** 2))
     r2 = 1.0 - sse / sst if sst > 0 else float("nan")
-    return {"sse": sse, "r2": r2, "adj_r2": 1.0 - (1.0 - r2) * (n - 1) / (n - m),
-            "rmse": float(np.sqrt(sse / (n - m)))}
+    return {
+        "sse": sse,
+        "r2": r2,
+        "adj_r2": 1.0 - (1.0 - r2) * (n - 1) / (n - m),
+        "rmse": float(np.sqrt(sse / (n - m))),
+    }
 
 
 @dataclass(frozen=True)
@@ -181,8 +193,14 @@ def fit_distribution(samples, kind, bins=None):
         p0 = (np.exp(log_a), b)
     popt, _ = curve_fit(model, x, y, p0=p0, maxfev=20000)
     y_fit = model(x, *popt)
-    return DistributionFit(kind, dict(zip(_NAMES[kind], map(float, popt), strict=True)),
-                           goodness_of_fit(y, y_fit, len(popt)), x, y, y_fit)
+    return DistributionFit(
+        kind,
+        dict(zip(_NAMES[kind], map(float, popt), strict=True)),
+        goodness_of_fit(y, y_fit, len(popt)),
+        x,
+        y,
+        y_fit,
+    )
 
 
 def _prepare(samples, kind):

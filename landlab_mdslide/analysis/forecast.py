@@ -98,12 +98,14 @@ def inverse_velocity_forecast(t, v, alpha=None, window=None):
     a0 = max(-slope, 1e-12)
     lower_tf = t_end + 1e-9 * max(span, 1.0)
     if alpha is None:
+
         def model(x, A, t_f, a):
             return voight_inverse_velocity(x, A, t_f, a)
 
         p0 = (a0, t_f0, 2.0)
         bounds = ([0.0, lower_tf, 1.0 + 1e-3], [np.inf, np.inf, 10.0])
     else:
+
         def model(x, A, t_f):
             return voight_inverse_velocity(x, A, t_f, float(alpha))
 
@@ -114,8 +116,13 @@ def inverse_velocity_forecast(t, v, alpha=None, window=None):
     sd = np.sqrt(np.diag(pcov))
     fitted = model(t, *popt)
     return Forecast(
-        t_failure=float(popt[1]), t_failure_sd=float(sd[1]),
+        t_failure=float(popt[1]),
+        t_failure_sd=float(sd[1]),
         alpha=float(popt[2]) if alpha is None else float(alpha),
-        alpha_sd=float(sd[2]) if alpha is None else 0.0, A=float(popt[0]), t=t,
-        inverse_velocity=inv_v, fitted=fitted,
-        goodness=goodness_of_fit(inv_v, fitted, len(popt)))
+        alpha_sd=float(sd[2]) if alpha is None else 0.0,
+        A=float(popt[0]),
+        t=t,
+        inverse_velocity=inv_v,
+        fitted=fitted,
+        goodness=goodness_of_fit(inv_v, fitted, len(popt)),
+    )

@@ -38,8 +38,9 @@ def mean_kinetic_energy(ds: xr.Dataset) -> xr.DataArray:
     [0.0, 2.0, 5.0]
     """
     out = ds.kinetic_energy / ds.sizes["block"]
-    return out.assign_attrs(units=ds.kinetic_energy.attrs.get("units", ""),
-                            long_name="mean kinetic energy per block")
+    return out.assign_attrs(
+        units=ds.kinetic_energy.attrs.get("units", ""), long_name="mean kinetic energy per block"
+    )
 
 
 def kinetic_energy_increments(ds: xr.Dataset) -> xr.DataArray:
@@ -58,8 +59,9 @@ def kinetic_energy_increments(ds: xr.Dataset) -> xr.DataArray:
     """
     ke = mean_kinetic_energy(ds)
     out = ke.diff("time")
-    return out.assign_attrs(units=ke.attrs["units"],
-                            long_name="increment of the mean kinetic energy per record")
+    return out.assign_attrs(
+        units=ke.attrs["units"], long_name="increment of the mean kinetic energy per record"
+    )
 
 
 def layer_displacement(ds: xr.Dataset, decimals: int = 6) -> xr.DataArray:
@@ -89,15 +91,22 @@ def layer_displacement(ds: xr.Dataset, decimals: int = 6) -> xr.DataArray:
     index = np.searchsorted(layers, x0)
     counts = np.bincount(index, minlength=layers.size)
     if not (counts == counts[0]).all():
-        raise ValueError("layer_displacement needs a lattice: equal numbers of blocks per "
-                         f"layer of equal x0, got {counts.tolist()}")
+        raise ValueError(
+            "layer_displacement needs a lattice: equal numbers of blocks per "
+            f"layer of equal x0, got {counts.tolist()}"
+        )
     shift = ds.x.values - ds.x0.values  # displacement of each block
-    per_layer = np.stack([shift[:, index == j].mean(axis=1) for j in range(layers.size)],
-                         axis=1)
+    per_layer = np.stack([shift[:, index == j].mean(axis=1) for j in range(layers.size)], axis=1)
     rel = np.diff(per_layer, axis=1)
-    return xr.DataArray(rel, dims=("time", "layer_pair"),
-                        coords={"time": ds.time.values if "time" in ds.coords
-                                else np.arange(rel.shape[0]),
-                                "layer_pair": np.arange(layers.size - 1)},
-                        attrs={"units": ds.x.attrs.get("units", ""),
-                               "long_name": "relative mean displacement of adjacent layers"})
+    return xr.DataArray(
+        rel,
+        dims=("time", "layer_pair"),
+        coords={
+            "time": ds.time.values if "time" in ds.coords else np.arange(rel.shape[0]),
+            "layer_pair": np.arange(layers.size - 1),
+        },
+        attrs={
+            "units": ds.x.attrs.get("units", ""),
+            "long_name": "relative mean displacement of adjacent layers",
+        },
+    )

@@ -68,7 +68,10 @@ def analytic_trigger_time(mass, params, cohesion=None, mu_s=None, mu_slow=None):
     out = np.empty(mass.shape)
     for idx in np.ndindex(mass.shape):
         out[idx] = _trigger_time_one(
-            float(mass[idx]), float(cohesion[idx]), float(mu_s[idx]), float(mu_slow[idx]),
+            float(mass[idx]),
+            float(cohesion[idx]),
+            float(mu_s[idx]),
+            float(mu_slow[idx]),
             params,
         )
     return out

@@ -9,5 +9,12 @@ from .model import BlockModel
 from .parameters import PAPER, Parameters
 from .surface import Surface
 
-__all__ = ["BlockModel", "PAPER", "Parameters", "Surface", "pair_energy", "pair_force",
-           "wet_friction"]
+__all__ = [
+    "BlockModel",
+    "PAPER",
+    "Parameters",
+    "Surface",
+    "pair_energy",
+    "pair_force",
+    "wet_friction",
+]

@@ -40,12 +40,33 @@ from .parameters import CUTOFF_TOLERANCE
 OK, PAIR_OVERFLOW, TOO_CLOSE, NOT_FINITE, STEP_TOO_LONG, AT_EDGE = 0, 1, 2, 3, 4, 5
 
 # fparams slots
-(DT, SPACING, STIFFNESS, EXPONENT, CUTOFF, V_THRESHOLD, BREAK_FORCE, MIN_DISTANCE, SKIN,
- CONTACT_ATTRACTION, CONTACT_DAMPING) = range(11)
+(
+    DT,
+    SPACING,
+    STIFFNESS,
+    EXPONENT,
+    CUTOFF,
+    V_THRESHOLD,
+    BREAK_FORCE,
+    MIN_DISTANCE,
+    SKIN,
+    CONTACT_ATTRACTION,
+    CONTACT_DAMPING,
+) = range(11)
 N_FPARAMS = 11
 # rows of the per-block property array
-(MASS, WATER_BASE, WATER_RATE, WATER_REF, AREA, DRAG, STIFFNESS_SCALE, TURBULENCE,
- MU_DYN_DRY, MU_DYN_WET) = range(10)
+(
+    MASS,
+    WATER_BASE,
+    WATER_RATE,
+    WATER_REF,
+    AREA,
+    DRAG,
+    STIFFNESS_SCALE,
+    TURBULENCE,
+    MU_DYN_DRY,
+    MU_DYN_WET,
+) = range(10)
 N_BLOCK_PROPS = 10
 # surface layers (see surface.LAYERS)
 WALL = 8
@@ -75,10 +96,14 @@ def _geom_tuple(g):
 def _raw_zone(x, y, geom):
     """Zone indices of point ``(x, y)``, unclamped (see ``geom`` in the module docstring)."""
     if geom[G_MODE] == 0.0:
-        return (int(math.floor((x - geom[G_A0]) / geom[G_AX])),
-                int(math.floor((y - geom[G_B0]) / geom[G_AX])))
-    return (int(math.floor(geom[G_A0] + geom[G_AX] * x + geom[G_AY] * y)) - int(geom[G_OFF_X]),
-            int(math.floor(geom[G_B0] + geom[G_BX] * x + geom[G_BY] * y)) - int(geom[G_OFF_Y]))
+        return (
+            int(math.floor((x - geom[G_A0]) / geom[G_AX])),
+            int(math.floor((y - geom[G_B0]) / geom[G_AX])),
+        )
+    return (
+        int(math.floor(geom[G_A0] + geom[G_AX] * x + geom[G_AY] * y)) - int(geom[G_OFF_X]),
+        int(math.floor(geom[G_B0] + geom[G_BX] * x + geom[G_BY] * y)) - int(geom[G_OFF_Y]),
+    )
 
 
 @njit(cache=True, inline="always")
@@ -304,8 +329,22 @@ def find_pairs(x, y, r_max, bond_ptr, bond_adj, bond_adj_id, bond_alive, out_i, 
 
 
 @njit(cache=True)
-def pair_forces(x, y, fx, fy, kscale, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j,
-                n_pairs, fparams, info):
+def pair_forces(
+    x,
+    y,
+    fx,
+    fy,
+    kscale,
+    bond_i,
+    bond_j,
+    bond_rest,
+    bond_alive,
+    pair_i,
+    pair_j,
+    n_pairs,
+    fparams,
+    info,
+):
     """Pair forces of all blocks into ``fx, fy`` (Newton's third law, each pair once).
 
     Intact bonds use their own rest length (the initial distance of the pair, so the initial
@@ -374,8 +413,23 @@ def pair_forces(x, y, fx, fy, kscale, bond_i, bond_j, bond_rest, bond_alive, pai
 
 
 @njit(cache=True)
-def pair_damping(x, y, vx, vy, fx, fy, kscale, mass, bond_i, bond_j, bond_alive, pair_i,
-                 pair_j, n_pairs, fparams):
+def pair_damping(
+    x,
+    y,
+    vx,
+    vy,
+    fx,
+    fy,
+    kscale,
+    mass,
+    bond_i,
+    bond_j,
+    bond_alive,
+    pair_i,
+    pair_j,
+    n_pairs,
+    fparams,
+):
     """Add a normal dashpot to every intact bond and every pressed contact (``r < R``).
 
     ``f = -2 zeta sqrt(k_ij / R  m_eff) v_n`` along the pair, with ``k_ij / R`` the pair's
@@ -411,8 +465,9 @@ def pair_damping(x, y, vx, vy, fx, fy, kscale, mass, bond_i, bond_j, bond_alive,
 
 
 @njit(cache=True)
-def potential_energy(x, y, kscale, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j,
-                     n_pairs, fparams):
+def potential_energy(
+    x, y, kscale, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j, n_pairs, fparams
+):
     """Total pair energy: intact bonds about their rest length, other pairs in contact."""
     spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
@@ -422,8 +477,9 @@ def potential_energy(x, y, kscale, bond_i, bond_j, bond_rest, bond_alive, pair_i
     for m in range(bond_i.size):
         if bond_alive[m]:
             i, j = bond_i[m], bond_j[m]
-            energy += pair_energy(_norm(x[i] - x[j], y[i] - y[j]), bond_rest[m],
-                                  k * min(kscale[i], kscale[j]), b)
+            energy += pair_energy(
+                _norm(x[i] - x[j], y[i] - y[j]), bond_rest[m], k * min(kscale[i], kscale[j]), b
+            )
     for p in range(n_pairs):
         i, j = pair_i[p], pair_j[p]
         r = _norm(x[i] - x[j], y[i] - y[j])
@@ -437,15 +493,33 @@ def block_loads(clock, x, y, vx, vy, fx, fy, blocks, surf, geom, out_force, out_
     """Per block, ``|F_a|`` and the static threshold ``F_s + c'`` of the current state."""
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
-        _, fa_x, fa_y, threshold, _ = _block_terms(i, w, x, y, vx[i], vy[i], fx, fy, blocks,
-                                                   surf, geom)
+        _, fa_x, fa_y, threshold, _ = _block_terms(
+            i, w, x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
+        )
         out_force[i] = _norm(fa_x, fa_y)
         out_threshold[i] = threshold
 
 
 @njit(cache=True)
-def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, rec_x,
-                  rec_y, rec_vx, rec_vy, rec_moving, rec_scalar):
+def _write_record(
+    row,
+    step,
+    clock,
+    x,
+    y,
+    vx,
+    vy,
+    moving,
+    blocks,
+    counters,
+    energy,
+    rec_x,
+    rec_y,
+    rec_vx,
+    rec_vy,
+    rec_moving,
+    rec_scalar,
+):
     kinetic = 0.0
     mx = 0.0
     my = 0.0
@@ -484,12 +558,16 @@ def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
     g_t = _norm(surf[5, ix, iy], surf[6, ix, iy])
     g_n = surf[7, ix, iy]
     mu_dry, mu_wet = surf[0, ix, iy], surf[1, ix, iy]
-    lipschitz = blocks[WATER_RATE, i] * (
-        g_t + g_n * (mu_dry + (mu_dry - mu_wet)
-                     * (blocks[MASS, i] / blocks[WATER_REF, i] + _INV_E))
-    ) * (1.0 + 1e-9)
-    return (lipschitz, g_t, g_n, mu_wet, _norm(fx[i], fy[i]),
-            surf[4, ix, iy] * blocks[AREA, i])
+    lipschitz = (
+        blocks[WATER_RATE, i]
+        * (
+            g_t
+            + g_n
+            * (mu_dry + (mu_dry - mu_wet) * (blocks[MASS, i] / blocks[WATER_REF, i] + _INV_E))
+        )
+        * (1.0 + 1e-9)
+    )
+    return (lipschitz, g_t, g_n, mu_wet, _norm(fx[i], fy[i]), surf[4, ix, iy] * blocks[AREA, i])
 
 
 @njit(cache=True)
@@ -510,8 +588,9 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
     for i in range(n):  # a lower bound on each block's trigger step
         lipschitz = _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom)[0]
         w = _water(i, step + 1, clock, blocks)
-        m_star, fa_x, fa_y, threshold, _ = _block_terms(i, w, x, y, 0.0, 0.0, fx, fy,
-                                                        blocks, surf, geom)
+        m_star, fa_x, fa_y, threshold, _ = _block_terms(
+            i, w, x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
+        )
         if _loaded(fa_x, fa_y, threshold):
             first[i] = step + 1
         elif lipschitz == 0.0:
@@ -524,12 +603,14 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
         if first[i] >= best:
             break
         lipschitz, g_t, g_n, mu_wet, p_mag, cohesion = _trigger_search_terms(
-            i, x, y, fx, fy, blocks, surf, geom)
+            i, x, y, fx, fy, blocks, surf, geom
+        )
         k = first[i]
         while k < best:
             w = _water(i, k, clock, blocks)
-            m_star, fa_x, fa_y, threshold, _ = _block_terms(i, w, x, y, 0.0, 0.0, fx, fy,
-                                                            blocks, surf, geom)
+            m_star, fa_x, fa_y, threshold, _ = _block_terms(
+                i, w, x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
+            )
             if _loaded(fa_x, fa_y, threshold):
                 best = k
                 break
@@ -548,23 +629,75 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
 
 
 @njit(cache=True)
-def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, blocks, surf, geom, bond_i, bond_j,
-          bond_rest, bond_alive, pair_i, pair_j, nlist, fparams, info):
+def prime(
+    clock,
+    x,
+    y,
+    vx,
+    vy,
+    ax,
+    ay,
+    afr,
+    fx,
+    fy,
+    blocks,
+    surf,
+    geom,
+    bond_i,
+    bond_j,
+    bond_rest,
+    bond_alive,
+    pair_i,
+    pair_j,
+    nlist,
+    fparams,
+    info,
+):
     """Compute the forces and accelerations of the current state (before the first step)."""
-    broken = pair_forces(x, y, fx, fy, blocks[STIFFNESS_SCALE], bond_i, bond_j, bond_rest,
-                         bond_alive, pair_i, pair_j, nlist[0], fparams, info)
+    broken = pair_forces(
+        x,
+        y,
+        fx,
+        fy,
+        blocks[STIFFNESS_SCALE],
+        bond_i,
+        bond_j,
+        bond_rest,
+        bond_alive,
+        pair_i,
+        pair_j,
+        nlist[0],
+        fparams,
+        info,
+    )
     if broken < 0:
         info[0], info[1] = TOO_CLOSE, clock[0]
         return TOO_CLOSE
     if fparams[CONTACT_DAMPING] > 0.0:
-        pair_damping(x, y, vx, vy, fx, fy, blocks[STIFFNESS_SCALE], blocks[MASS], bond_i,
-                     bond_j, bond_alive, pair_i, pair_j, nlist[0], fparams)
+        pair_damping(
+            x,
+            y,
+            vx,
+            vy,
+            fx,
+            fy,
+            blocks[STIFFNESS_SCALE],
+            blocks[MASS],
+            bond_i,
+            bond_j,
+            bond_alive,
+            pair_i,
+            pair_j,
+            nlist[0],
+            fparams,
+        )
     if broken > 0:
         nlist[1] = 1
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
-        m_star, fa_x, fa_y, _, a_fric = _block_terms(i, w, x, y, vx[i], vy[i], fx, fy, blocks,
-                                                     surf, geom)
+        m_star, fa_x, fa_y, _, a_fric = _block_terms(
+            i, w, x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
+        )
         ax[i] = fa_x / m_star
         ay[i] = fa_y / m_star
         afr[i] = a_fric
@@ -572,11 +705,49 @@ def prime(clock, x, y, vx, vy, ax, ay, afr, fx, fy, blocks, surf, geom, bond_i, 
 
 
 @njit(cache=True)
-def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving,
-            trigger_step, blocks, surf, geom,
-            bond_i, bond_j, bond_rest, bond_alive, bond_ptr, bond_adj, bond_adj_id,
-            pair_i, pair_j, nlist, x_ref, y_ref, fparams, counters, record_every,
-            rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar, quiescent_skip, info):
+def advance(
+    step_end,
+    clock,
+    x,
+    y,
+    vx,
+    vy,
+    ax,
+    ay,
+    afr,
+    fx,
+    fy,
+    vhx,
+    vhy,
+    moving,
+    trigger_step,
+    blocks,
+    surf,
+    geom,
+    bond_i,
+    bond_j,
+    bond_rest,
+    bond_alive,
+    bond_ptr,
+    bond_adj,
+    bond_adj_id,
+    pair_i,
+    pair_j,
+    nlist,
+    x_ref,
+    y_ref,
+    fparams,
+    counters,
+    record_every,
+    rec_x,
+    rec_y,
+    rec_vx,
+    rec_vy,
+    rec_moving,
+    rec_scalar,
+    quiescent_skip,
+    info,
+):
     """Advance the blocks from ``clock[0]`` to ``step_end`` (velocity Verlet, stick/slip).
 
     One step, ``n -> n+1``:
@@ -616,13 +787,39 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
             if target > step:
                 first = step + 1 + (-(step + 1 - clock[2])) % record_every
                 if first <= target:
-                    energy = potential_energy(x, y, blocks[STIFFNESS_SCALE], bond_i, bond_j,
-                                              bond_rest, bond_alive, pair_i, pair_j, nlist[0],
-                                              fparams)
+                    energy = potential_energy(
+                        x,
+                        y,
+                        blocks[STIFFNESS_SCALE],
+                        bond_i,
+                        bond_j,
+                        bond_rest,
+                        bond_alive,
+                        pair_i,
+                        pair_j,
+                        nlist[0],
+                        fparams,
+                    )
                     for s in range(first, target + 1, record_every):
-                        _write_record((s - clock[2]) // record_every - 1, s, clock, x, y, vx,
-                                      vy, moving, blocks, counters, energy, rec_x, rec_y,
-                                      rec_vx, rec_vy, rec_moving, rec_scalar)
+                        _write_record(
+                            (s - clock[2]) // record_every - 1,
+                            s,
+                            clock,
+                            x,
+                            y,
+                            vx,
+                            vy,
+                            moving,
+                            blocks,
+                            counters,
+                            energy,
+                            rec_x,
+                            rec_y,
+                            rec_vx,
+                            rec_vy,
+                            rec_moving,
+                            rec_scalar,
+                        )
                 clock[0] = target
                 if target >= step_end:
                     continue
@@ -644,8 +841,9 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
                 vhy[i] = 0.0
         rebuilt = bool(nlist[1]) or max_d2 > half_skin2
         if rebuilt:
-            n_pairs = find_pairs(x, y, r_list, bond_ptr, bond_adj, bond_adj_id, bond_alive,
-                                 pair_i, pair_j)
+            n_pairs = find_pairs(
+                x, y, r_list, bond_ptr, bond_adj, bond_adj_id, bond_alive, pair_i, pair_j
+            )
             if n_pairs > pair_i.size:
                 info[0], info[1], info[2] = PAIR_OVERFLOW, step, n_pairs
                 return PAIR_OVERFLOW
@@ -674,12 +872,40 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
         # 3. pair forces (unchanged, bit for bit, when nothing moved and the list is the same)
         broken = 0
         if drifted or rebuilt:
-            broken = pair_forces(x, y, fx, fy, blocks[STIFFNESS_SCALE], bond_i, bond_j,
-                                 bond_rest, bond_alive, pair_i, pair_j, nlist[0], fparams,
-                                 info)
+            broken = pair_forces(
+                x,
+                y,
+                fx,
+                fy,
+                blocks[STIFFNESS_SCALE],
+                bond_i,
+                bond_j,
+                bond_rest,
+                bond_alive,
+                pair_i,
+                pair_j,
+                nlist[0],
+                fparams,
+                info,
+            )
             if damped and broken >= 0:
-                pair_damping(x, y, vhx, vhy, fx, fy, blocks[STIFFNESS_SCALE], blocks[MASS],
-                             bond_i, bond_j, bond_alive, pair_i, pair_j, nlist[0], fparams)
+                pair_damping(
+                    x,
+                    y,
+                    vhx,
+                    vhy,
+                    fx,
+                    fy,
+                    blocks[STIFFNESS_SCALE],
+                    blocks[MASS],
+                    bond_i,
+                    bond_j,
+                    bond_alive,
+                    pair_i,
+                    pair_j,
+                    nlist[0],
+                    fparams,
+                )
         if broken < 0:
             info[0], info[1] = TOO_CLOSE, step + 1
             return TOO_CLOSE
@@ -698,14 +924,13 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
                 if moving[i]:  # an outlet: the block has left the grid, it stops for good
                     _stop(i, vx, vy, moving, counters, nlist, damped)
                 continue
-            m_star, fa_x, fa_y, threshold, a_fric = _block_terms(i, w, x, y, vhx[i], vhy[i],
-                                                                 fx, fy, blocks, surf, geom)
+            m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
+                i, w, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
+            )
             if walls:  # a wall within a step's reach takes the force pushing into it
-                if fa_x != 0.0 and _is_wall(x[i] + math.copysign(probe, fa_x), y[i], surf,
-                                            geom):
+                if fa_x != 0.0 and _is_wall(x[i] + math.copysign(probe, fa_x), y[i], surf, geom):
                     fa_x = 0.0
-                if fa_y != 0.0 and _is_wall(x[i], y[i] + math.copysign(probe, fa_y), surf,
-                                            geom):
+                if fa_y != 0.0 and _is_wall(x[i], y[i] + math.copysign(probe, fa_y), surf, geom):
                     fa_y = 0.0
             ax[i] = fa_x / m_star
             ay[i] = fa_y / m_star
@@ -730,10 +955,37 @@ def advance(step_end, clock, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving
                 return NOT_FINITE
 
         if (step - clock[2]) % record_every == 0:
-            energy = potential_energy(x, y, blocks[STIFFNESS_SCALE], bond_i, bond_j, bond_rest,
-                                      bond_alive, pair_i, pair_j, nlist[0], fparams)
-            _write_record((step - clock[2]) // record_every - 1, step, clock, x, y, vx, vy,
-                          moving, blocks, counters, energy, rec_x, rec_y, rec_vx, rec_vy,
-                          rec_moving, rec_scalar)
+            energy = potential_energy(
+                x,
+                y,
+                blocks[STIFFNESS_SCALE],
+                bond_i,
+                bond_j,
+                bond_rest,
+                bond_alive,
+                pair_i,
+                pair_j,
+                nlist[0],
+                fparams,
+            )
+            _write_record(
+                (step - clock[2]) // record_every - 1,
+                step,
+                clock,
+                x,
+                y,
+                vx,
+                vy,
+                moving,
+                blocks,
+                counters,
+                energy,
+                rec_x,
+                rec_y,
+                rec_vx,
+                rec_vy,
+                rec_moving,
+                rec_scalar,
+            )
     info[0] = OK
     return OK

@@ -15,8 +15,12 @@ PAPER_UNITS = {"length": "L", "mass": "M", "time": "T"}
 def _units(units):
     L, M, T = units["length"], units["mass"], units["time"]
     return {
-        "length": L, "time": T, "mass": M, "speed": f"{L} {T}-1",
-        "energy": f"{M} {L}2 {T}-2", "count": "1",
+        "length": L,
+        "time": T,
+        "mass": M,
+        "speed": f"{L} {T}-1",
+        "energy": f"{M} {L}2 {T}-2",
+        "count": "1",
     }
 
 
@@ -44,10 +48,16 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
     scal = records["scalars"]
     # the weights m* = m + w(step) of each record (water rates are constant within a run)
     b = model._blocks
-    m_star = b[K.MASS] + b[K.WATER_BASE] + np.outer(np.asarray(steps) - model._clock[1],
-                                                    b[K.WATER_RATE])
-    com_shift = (np.sum(m_star * (records["x"] - model._x0), axis=1) / m_star.sum(axis=1)
-                 if len(steps) else np.empty(0))
+    m_star = (
+        b[K.MASS]
+        + b[K.WATER_BASE]
+        + np.outer(np.asarray(steps) - model._clock[1], b[K.WATER_RATE])
+    )
+    com_shift = (
+        np.sum(m_star * (records["x"] - model._x0), axis=1) / m_star.sum(axis=1)
+        if len(steps)
+        else np.empty(0)
+    )
 
     def var(dims, data, unit, long_name, **extra):
         return (dims, data, {"units": u[unit], "long_name": long_name, **extra})
@@ -58,36 +68,65 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
         "y": var(tb, records["y"], "length", "cross-slope position"),
         "vx": var(tb, records["vx"], "speed", "downslope velocity"),
         "vy": var(tb, records["vy"], "speed", "cross-slope velocity"),
-        "moving": (tb, records["moving"].astype(bool),
-                   {"long_name": "block is moving", "units": "1"}),
+        "moving": (
+            tb,
+            records["moving"].astype(bool),
+            {"long_name": "block is moving", "units": "1"},
+        ),
         "mass": var(("block",), model.mass, "mass", "dry mass m"),
         "water": var(("block",), model.water, "mass", "absorbed water w at the end of the run"),
-        "trigger_time": var(("block",), model.trigger_time, "time",
-                            "model time of the first motion (NaN: never moved)"),
+        "trigger_time": var(
+            ("block",),
+            model.trigger_time,
+            "time",
+            "model time of the first motion (NaN: never moved)",
+        ),
         "x0": var(("block",), model._x0, "length", "initial downslope position"),
         "y0": var(("block",), model._y0, "length", "initial cross-slope position"),
-        "kinetic_energy": var(("time",), scal[:, K.KE], "energy",
-                              "total kinetic energy, sum of m* v^2 / 2"),
+        "kinetic_energy": var(
+            ("time",), scal[:, K.KE], "energy", "total kinetic energy, sum of m* v^2 / 2"
+        ),
         "potential_energy": var(("time",), scal[:, K.PE], "energy", "total pair energy"),
-        "n_moving": var(("time",), scal[:, K.N_MOVING].astype(np.int64), "count",
-                        "number of moving blocks"),
-        "n_started": var(("time",), scal[:, K.N_STARTED].astype(np.int64), "count",
-                         "blocks that started to move since the previous record"),
-        "n_stopped": var(("time",), scal[:, K.N_STOPPED].astype(np.int64), "count",
-                         "blocks that stuck again since the previous record"),
-        "n_broken": var(("time",), scal[:, K.N_BROKEN].astype(np.int64), "count",
-                        "bonds broken since the start of the model"),
-        "x_com": var(("time",), scal[:, K.X_COM], "length",
-                     "downslope centre of mass (weights m* = m + w)"),
+        "n_moving": var(
+            ("time",), scal[:, K.N_MOVING].astype(np.int64), "count", "number of moving blocks"
+        ),
+        "n_started": var(
+            ("time",),
+            scal[:, K.N_STARTED].astype(np.int64),
+            "count",
+            "blocks that started to move since the previous record",
+        ),
+        "n_stopped": var(
+            ("time",),
+            scal[:, K.N_STOPPED].astype(np.int64),
+            "count",
+            "blocks that stuck again since the previous record",
+        ),
+        "n_broken": var(
+            ("time",),
+            scal[:, K.N_BROKEN].astype(np.int64),
+            "count",
+            "bonds broken since the start of the model",
+        ),
+        "x_com": var(
+            ("time",), scal[:, K.X_COM], "length", "downslope centre of mass (weights m* = m + w)"
+        ),
         "y_com": var(("time",), scal[:, K.Y_COM], "length", "cross-slope centre of mass"),
-        "com_shift": var(("time",), com_shift, "length",
-                         "downslope shift of the centre of mass from the initial positions, "
-                         "sum m* (x - x0) / sum m*"),
+        "com_shift": var(
+            ("time",),
+            com_shift,
+            "length",
+            "downslope shift of the centre of mass from the initial positions, "
+            "sum m* (x - x0) / sum m*",
+        ),
     }
     coords = {
         "time": ("time", time, {"units": u["time"], "long_name": "model time"}),
-        "step": ("time", np.asarray(steps, dtype=np.int64),
-                 {"units": "1", "long_name": "step number"}),
+        "step": (
+            "time",
+            np.asarray(steps, dtype=np.int64),
+            {"units": "1", "long_name": "step number"},
+        ),
         "block": ("block", np.arange(model.n_blocks), {"long_name": "block index"}),
     }
     span = f"steps {steps[0]}..{steps[-1]}" if len(steps) else "no records"

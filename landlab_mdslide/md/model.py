@@ -93,11 +93,31 @@ class BlockModel:
     (2.67, 9)
     """
 
-    def __init__(self, x, y, mass, params, *, vx=None, vy=None, water=None, seed=0,
-                 quiescent_skip=True, surface=None, water_rate=None, water_ref=None,
-                 area=None, drag=None, break_force=math.inf, contact_attraction=True,
-                 stiffness_scale=None, turbulence=None, dynamic_friction=None,
-                 bond_range=None, contact_damping=0.0):
+    def __init__(
+        self,
+        x,
+        y,
+        mass,
+        params,
+        *,
+        vx=None,
+        vy=None,
+        water=None,
+        seed=0,
+        quiescent_skip=True,
+        surface=None,
+        water_rate=None,
+        water_ref=None,
+        area=None,
+        drag=None,
+        break_force=math.inf,
+        contact_attraction=True,
+        stiffness_scale=None,
+        turbulence=None,
+        dynamic_friction=None,
+        bond_range=None,
+        contact_damping=0.0,
+    ):
         if not isinstance(params, Parameters):
             raise ValueError(f"params must be a Parameters instance, got {type(params)!r}")
         x = _block_array("x", x)
@@ -111,22 +131,32 @@ class BlockModel:
         self.vy = _block_array("vy", 0.0 if vy is None else vy, n)
         self._blocks = np.empty((K.N_BLOCK_PROPS, n))
         self._blocks[K.MASS] = _block_array("mass", mass, n, positive=True)
-        self._blocks[K.WATER_BASE] = _block_array("water", 0.0 if water is None else water, n,
-                                                  min_=0.0)
+        self._blocks[K.WATER_BASE] = _block_array(
+            "water", 0.0 if water is None else water, n, min_=0.0
+        )
         self._blocks[K.WATER_RATE] = _block_array(
-            "water_rate", params.water_per_step if water_rate is None else water_rate, n,
-            min_=0.0)
+            "water_rate", params.water_per_step if water_rate is None else water_rate, n, min_=0.0
+        )
         self._blocks[K.WATER_REF] = _block_array(
-            "water_ref", params.water_ref if water_ref is None else water_ref, n,
-            positive=True, allow_inf=True)
+            "water_ref",
+            params.water_ref if water_ref is None else water_ref,
+            n,
+            positive=True,
+            allow_inf=True,
+        )
         self._blocks[K.AREA] = _block_array("area", 1.0 if area is None else area, n, min_=0.0)
         self._blocks[K.DRAG] = _block_array(
-            "drag", params.viscosity if drag is None else drag, n, min_=0.0)
+            "drag", params.viscosity if drag is None else drag, n, min_=0.0
+        )
         self._blocks[K.STIFFNESS_SCALE] = _block_array(
-            "stiffness_scale", 1.0 if stiffness_scale is None else stiffness_scale, n,
-            positive=True)
+            "stiffness_scale",
+            1.0 if stiffness_scale is None else stiffness_scale,
+            n,
+            positive=True,
+        )
         self._blocks[K.TURBULENCE] = _block_array(
-            "turbulence", 0.0 if turbulence is None else turbulence, n, min_=0.0)
+            "turbulence", 0.0 if turbulence is None else turbulence, n, min_=0.0
+        )
         self._blocks[[K.MU_DYN_DRY, K.MU_DYN_WET]] = _dynamic_friction(dynamic_friction, n)
         self.edge_reached = False
         if not (break_force > 0):
@@ -139,14 +169,31 @@ class BlockModel:
         self._x0, self._y0 = x.copy(), y.copy()
         self._fparams = np.zeros(K.N_FPARAMS)
         self._fparams[[K.DT, K.SPACING, K.STIFFNESS, K.EXPONENT, K.CUTOFF]] = (
-            params.dt, params.spacing, params.stiffness, params.exponent, params.cutoff)
+            params.dt,
+            params.spacing,
+            params.stiffness,
+            params.exponent,
+            params.cutoff,
+        )
         if not (contact_damping >= 0):
             raise ValueError(f"contact_damping must be >= 0, got {contact_damping!r}")
-        self._fparams[[K.V_THRESHOLD, K.BREAK_FORCE, K.MIN_DISTANCE, K.SKIN,
-                       K.CONTACT_ATTRACTION, K.CONTACT_DAMPING]] = (
-            params.v_threshold, break_force, MIN_DISTANCE_FRACTION * params.spacing,
-            SKIN_FRACTION * params.spacing, float(bool(contact_attraction)),
-            float(contact_damping))
+        self._fparams[
+            [
+                K.V_THRESHOLD,
+                K.BREAK_FORCE,
+                K.MIN_DISTANCE,
+                K.SKIN,
+                K.CONTACT_ATTRACTION,
+                K.CONTACT_DAMPING,
+            ]
+        ] = (
+            params.v_threshold,
+            break_force,
+            MIN_DISTANCE_FRACTION * params.spacing,
+            SKIN_FRACTION * params.spacing,
+            float(bool(contact_attraction)),
+            float(contact_damping),
+        )
         self._clock = np.zeros(3, dtype=np.int64)
         self.moving_flags = (np.hypot(self.vx, self.vy) > 0).astype(np.uint8)
         self._trigger_step = np.where(self.moving_flags, 0, -1).astype(np.int64)
@@ -160,10 +207,26 @@ class BlockModel:
         self._fx, self._fy = np.zeros(n), np.zeros(n)
         self._vhx, self._vhy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
-        status = K.prime(self._clock, x, y, self.vx, self.vy, self._ax, self._ay, self._afr,
-                         self._fx, self._fy, self._blocks, surface.layers, surface.geometry,
-                         *self._bonds[:4], *self._pairs, self._nlist, self._fparams,
-                         self._info)
+        status = K.prime(
+            self._clock,
+            x,
+            y,
+            self.vx,
+            self.vy,
+            self._ax,
+            self._ay,
+            self._afr,
+            self._fx,
+            self._fy,
+            self._blocks,
+            surface.layers,
+            surface.geometry,
+            *self._bonds[:4],
+            *self._pairs,
+            self._nlist,
+            self._fparams,
+            self._info,
+        )
         self._raise_on(status)
         self._nlist[1] = 0  # list and forces are fresh: nothing pending
 
@@ -190,8 +253,15 @@ class BlockModel:
         ix, iy = np.divmod(np.arange(nx * ny), ny)
         rng = np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(2)[0])
         mass = _truncated_normal(rng, params.mass_mean, params.mass_sd, nx * ny)
-        return cls(ix * params.spacing, iy * params.spacing, mass, params, seed=seed,
-                   quiescent_skip=quiescent_skip, **kwargs)
+        return cls(
+            ix * params.spacing,
+            iy * params.spacing,
+            mass,
+            params,
+            seed=seed,
+            quiescent_skip=quiescent_skip,
+            **kwargs,
+        )
 
     # ------------------------------------------------------------------ state
 
@@ -256,9 +326,17 @@ class BlockModel:
 
     def potential_energy(self) -> float:
         """Total pair energy now (see :func:`landlab_mdslide.md.forces.pair_energy`)."""
-        return float(K.potential_energy(self.x, self.y, self._blocks[K.STIFFNESS_SCALE],
-                                        *self._bonds[:4], *self._pairs, self._nlist[0],
-                                        self._fparams))
+        return float(
+            K.potential_energy(
+                self.x,
+                self.y,
+                self._blocks[K.STIFFNESS_SCALE],
+                *self._bonds[:4],
+                *self._pairs,
+                self._nlist[0],
+                self._fparams,
+            )
+        )
 
     def loads(self) -> tuple[np.ndarray, np.ndarray]:
         """Return, per block, ``|F_a|`` and the static threshold ``F_s + c'`` now.
@@ -274,16 +352,46 @@ class BlockModel:
         True
         """
         force, threshold = np.empty(self.n_blocks), np.empty(self.n_blocks)
-        K.block_loads(self._clock, self.x, self.y, self.vx, self.vy, self._fx, self._fy,
-                      self._blocks, self.surface.layers, self.surface.geometry, force,
-                      threshold)
+        K.block_loads(
+            self._clock,
+            self.x,
+            self.y,
+            self.vx,
+            self.vy,
+            self._fx,
+            self._fy,
+            self._blocks,
+            self.surface.layers,
+            self.surface.geometry,
+            force,
+            threshold,
+        )
         return force, threshold
 
     # ------------------------------------------------------------ save/load
 
-    _STATE_ARRAYS = ("x", "y", "vx", "vy", "moving_flags", "_x0", "_y0", "_blocks", "_ax",
-                     "_ay", "_afr", "_fx", "_fy", "_trigger_step", "_clock", "_counters",
-                     "_fparams", "_nlist", "_x_ref", "_y_ref")
+    _STATE_ARRAYS = (
+        "x",
+        "y",
+        "vx",
+        "vy",
+        "moving_flags",
+        "_x0",
+        "_y0",
+        "_blocks",
+        "_ax",
+        "_ay",
+        "_afr",
+        "_fx",
+        "_fy",
+        "_trigger_step",
+        "_clock",
+        "_counters",
+        "_fparams",
+        "_nlist",
+        "_x_ref",
+        "_y_ref",
+    )
 
     def state(self) -> xr.Dataset:
         """Return the whole model state as a Dataset; :meth:`from_state` continues it exactly.
@@ -296,18 +404,26 @@ class BlockModel:
         >>> bool((a.run(100).x == b.run(100).x).all())
         True
         """
-        data = {name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name))
-                for name in self._STATE_ARRAYS}
-        for k, name in enumerate(("bond_i", "bond_j", "bond_rest", "bond_alive", "bond_ptr",
-                                  "bond_adj", "bond_adj_id")):
+        data = {
+            name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name))
+            for name in self._STATE_ARRAYS
+        }
+        for k, name in enumerate(
+            ("bond_i", "bond_j", "bond_rest", "bond_alive", "bond_ptr", "bond_adj", "bond_adj_id")
+        ):
             data[name] = (f"{name}_dim", self._bonds[k])
         data["pair_i"] = ("pair", self._pairs[0])
         data["pair_j"] = ("pair", self._pairs[1])
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
-        attrs = {**self.params.to_attrs(), "seed": self.seed,
-                 "quiescent_skip": int(self.quiescent_skip), "surface_x0": self.surface.x0,
-                 "surface_y0": self.surface.y0, "surface_cell": self.surface.cell,
-                 "surface_bounded": int(self.surface.bounded)}
+        attrs = {
+            **self.params.to_attrs(),
+            "seed": self.seed,
+            "quiescent_skip": int(self.quiescent_skip),
+            "surface_x0": self.surface.x0,
+            "surface_y0": self.surface.y0,
+            "surface_cell": self.surface.cell,
+            "surface_bounded": int(self.surface.bounded),
+        }
         if self.surface.affine_map is not None:
             attrs["surface_affine"] = list(self.surface.affine_map)
         return xr.Dataset(data, attrs=attrs)
@@ -320,21 +436,37 @@ class BlockModel:
         self.params = Parameters(**{k: float(state.attrs[k]) for k in names})
         self.seed = int(state.attrs["seed"])
         self.quiescent_skip = bool(state.attrs["quiescent_skip"])
-        self.surface = Surface(float(state.attrs["surface_x0"]),
-                               float(state.attrs["surface_y0"]),
-                               float(state.attrs["surface_cell"]),
-                               state["surface_layers"].values,
-                               affine_map=(None if "surface_affine" not in state.attrs else
-                                           tuple(state.attrs["surface_affine"])),
-                               bounded=bool(state.attrs.get("surface_bounded", 0)))
+        self.surface = Surface(
+            float(state.attrs["surface_x0"]),
+            float(state.attrs["surface_y0"]),
+            float(state.attrs["surface_cell"]),
+            state["surface_layers"].values,
+            affine_map=(
+                None
+                if "surface_affine" not in state.attrs
+                else tuple(state.attrs["surface_affine"])
+            ),
+            bounded=bool(state.attrs.get("surface_bounded", 0)),
+        )
         self.edge_reached = False
         for name in cls._STATE_ARRAYS:
             setattr(self, name, np.ascontiguousarray(state[name.lstrip("_")].values))
-        self._bonds = tuple(np.ascontiguousarray(state[name].values) for name in (
-            "bond_i", "bond_j", "bond_rest", "bond_alive", "bond_ptr", "bond_adj",
-            "bond_adj_id"))
-        self._pairs = (np.ascontiguousarray(state["pair_i"].values),
-                       np.ascontiguousarray(state["pair_j"].values))
+        self._bonds = tuple(
+            np.ascontiguousarray(state[name].values)
+            for name in (
+                "bond_i",
+                "bond_j",
+                "bond_rest",
+                "bond_alive",
+                "bond_ptr",
+                "bond_adj",
+                "bond_adj_id",
+            )
+        )
+        self._pairs = (
+            np.ascontiguousarray(state["pair_i"].values),
+            np.ascontiguousarray(state["pair_j"].values),
+        )
         n = self.x.size
         self._vhx, self._vhy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
@@ -407,9 +539,18 @@ class BlockModel:
         """
         if self.moving_flags.any() or self._nlist[1]:
             return 0
-        first = K.next_trigger_step(self.step, self.step + int(n_max), self._clock, self.x,
-                                    self.y, self._fx, self._fy, self._blocks,
-                                    self.surface.layers, self.surface.geometry)
+        first = K.next_trigger_step(
+            self.step,
+            self.step + int(n_max),
+            self._clock,
+            self.x,
+            self.y,
+            self._fx,
+            self._fy,
+            self._blocks,
+            self.surface.layers,
+            self.surface.geometry,
+        )
         return int(min(first - 1 - self.step, n_max))
 
     def remove_blocks(self, remove) -> None:
@@ -434,10 +575,26 @@ class BlockModel:
         new_index = np.cumsum(keep) - 1
         bi, bj, rest, alive = self._bonds[:4]
         kept = keep[bi] & keep[bj]
-        self._bonds = _bond_arrays(new_index[bi[kept]], new_index[bj[kept]], rest[kept],
-                                   alive[kept], int(keep.sum()))
-        for name in ("x", "y", "vx", "vy", "_x0", "_y0", "moving_flags", "_trigger_step",
-                     "_ax", "_ay", "_afr", "_fx", "_fy", "_vhx", "_vhy"):
+        self._bonds = _bond_arrays(
+            new_index[bi[kept]], new_index[bj[kept]], rest[kept], alive[kept], int(keep.sum())
+        )
+        for name in (
+            "x",
+            "y",
+            "vx",
+            "vy",
+            "_x0",
+            "_y0",
+            "moving_flags",
+            "_trigger_step",
+            "_ax",
+            "_ay",
+            "_afr",
+            "_fx",
+            "_fy",
+            "_vhx",
+            "_vhy",
+        ):
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[keep]))
         self._blocks = np.ascontiguousarray(self._blocks[:, keep])
         self._counters[0] = int(self.moving_flags.sum())
@@ -454,8 +611,10 @@ class BlockModel:
     def _step(self, n_steps, record_every, n_rec, progress):
         n = self.n_blocks
         records = {
-            "x": np.empty((n_rec, n)), "y": np.empty((n_rec, n)),
-            "vx": np.empty((n_rec, n)), "vy": np.empty((n_rec, n)),
+            "x": np.empty((n_rec, n)),
+            "y": np.empty((n_rec, n)),
+            "vx": np.empty((n_rec, n)),
+            "vy": np.empty((n_rec, n)),
             "moving": np.empty((n_rec, n), dtype=np.uint8),
             "scalars": np.empty((n_rec, K.N_SCALARS)),
         }
@@ -464,19 +623,46 @@ class BlockModel:
         if progress is None:
             progress = sys.stderr.isatty() and n_steps * n > 10**8
         chunk = n_steps if not progress else max(min(record_every, n_steps), n_steps // 100)
-        with tqdm(total=n_steps, disable=not progress, desc="block model",
-                  unit="step") as bar:
+        with tqdm(total=n_steps, disable=not progress, desc="block model", unit="step") as bar:
             while self.step < end:
                 target = min(end, self.step + chunk)
                 before = self.step
                 status = K.advance(
-                    target, self._clock, self.x, self.y, self.vx, self.vy, self._ax,
-                    self._ay, self._afr, self._fx, self._fy, self._vhx, self._vhy,
-                    self.moving_flags, self._trigger_step, self._blocks, self.surface.layers,
-                    self.surface.geometry, *self._bonds, *self._pairs, self._nlist,
-                    self._x_ref, self._y_ref, self._fparams, self._counters, record_every,
-                    records["x"], records["y"], records["vx"], records["vy"],
-                    records["moving"], records["scalars"], self.quiescent_skip, self._info)
+                    target,
+                    self._clock,
+                    self.x,
+                    self.y,
+                    self.vx,
+                    self.vy,
+                    self._ax,
+                    self._ay,
+                    self._afr,
+                    self._fx,
+                    self._fy,
+                    self._vhx,
+                    self._vhy,
+                    self.moving_flags,
+                    self._trigger_step,
+                    self._blocks,
+                    self.surface.layers,
+                    self.surface.geometry,
+                    *self._bonds,
+                    *self._pairs,
+                    self._nlist,
+                    self._x_ref,
+                    self._y_ref,
+                    self._fparams,
+                    self._counters,
+                    record_every,
+                    records["x"],
+                    records["y"],
+                    records["vx"],
+                    records["vy"],
+                    records["moving"],
+                    records["scalars"],
+                    self.quiescent_skip,
+                    self._info,
+                )
                 if status == K.PAIR_OVERFLOW:
                     self._grow_pairs(int(self._info[2]))
                 elif status == K.AT_EDGE:
@@ -485,7 +671,8 @@ class BlockModel:
                         raise RuntimeError(
                             f"block {int(self._info[2])} reached the edge of the bounded "
                             f"surface at step {self.step}; run() needs a surface that covers "
-                            "the whole run")
+                            "the whole run"
+                        )
                     bar.update(self.step - before)
                     break
                 else:
@@ -508,10 +695,27 @@ class BlockModel:
         rest = np.hypot(self.x[bi] - self.x[bj], self.y[bi] - self.y[bj])
         self._bonds = _bond_arrays(bi, bj, rest, np.ones(bi.size, np.uint8), self.n_blocks)
 
-    def add_blocks(self, x, y, mass, *, vx=None, vy=None, moving=None, trigger_time=None,
-                   water=None, water_rate=0.0, water_ref=math.inf, area=1.0, drag=None,
-                   stiffness_scale=1.0, turbulence=0.0, dynamic_friction=None, bonds=None,
-                   bond_range=None):
+    def add_blocks(
+        self,
+        x,
+        y,
+        mass,
+        *,
+        vx=None,
+        vy=None,
+        moving=None,
+        trigger_time=None,
+        water=None,
+        water_rate=0.0,
+        water_ref=math.inf,
+        area=1.0,
+        drag=None,
+        stiffness_scale=1.0,
+        turbulence=0.0,
+        dynamic_friction=None,
+        bonds=None,
+        bond_range=None,
+    ):
         """Append blocks to the model now (entrainment; merging two models' blocks).
 
         The new blocks bond among themselves: pairs closer than ``bond_range`` (default the
@@ -534,24 +738,25 @@ class BlockModel:
         props = np.empty((K.N_BLOCK_PROPS, k))
         props[K.MASS] = _block_array("mass", mass, k, positive=True)
         self.set_water_rate(self._blocks[K.WATER_RATE])  # water bases at the current step
-        props[K.WATER_BASE] = _block_array("water", 0.0 if water is None else water, k,
-                                           min_=0.0)
+        props[K.WATER_BASE] = _block_array("water", 0.0 if water is None else water, k, min_=0.0)
         props[K.WATER_RATE] = _block_array("water_rate", water_rate, k, min_=0.0)
-        props[K.WATER_REF] = _block_array("water_ref", water_ref, k, positive=True,
-                                          allow_inf=True)
+        props[K.WATER_REF] = _block_array("water_ref", water_ref, k, positive=True, allow_inf=True)
         props[K.AREA] = _block_array("area", area, k, min_=0.0)
-        props[K.DRAG] = _block_array("drag", self.params.viscosity if drag is None else drag,
-                                     k, min_=0.0)
-        props[K.STIFFNESS_SCALE] = _block_array("stiffness_scale", stiffness_scale, k,
-                                                positive=True)
+        props[K.DRAG] = _block_array(
+            "drag", self.params.viscosity if drag is None else drag, k, min_=0.0
+        )
+        props[K.STIFFNESS_SCALE] = _block_array(
+            "stiffness_scale", stiffness_scale, k, positive=True
+        )
         props[K.TURBULENCE] = _block_array("turbulence", turbulence, k, min_=0.0)
         props[[K.MU_DYN_DRY, K.MU_DYN_WET]] = _dynamic_friction(dynamic_friction, k)
         vx = _block_array("vx", 0.0 if vx is None else vx, k)
         vy = _block_array("vy", 0.0 if vy is None else vy, k)
-        flags = (np.hypot(vx, vy) > 0 if moving is None else np.asarray(moving, bool))
+        flags = np.hypot(vx, vy) > 0 if moving is None else np.asarray(moving, bool)
         trig = np.full(k, np.nan) if trigger_time is None else np.asarray(trigger_time, float)
-        trig_step = np.where(np.isfinite(trig), np.rint(np.nan_to_num(trig) / self.params.dt),
-                             -1).astype(np.int64)
+        trig_step = np.where(
+            np.isfinite(trig), np.rint(np.nan_to_num(trig) / self.params.dt), -1
+        ).astype(np.int64)
         if bonds is None:
             r_bond = self.params.cutoff if bond_range is None else float(bond_range)
             bi, bj = _close_pairs(x, y, r_bond * (1.0 + CUTOFF_TOLERANCE))
@@ -561,11 +766,13 @@ class BlockModel:
             bi, bj = np.minimum(bi, bj).astype(np.int64), np.maximum(bi, bj).astype(np.int64)
             rest = np.asarray(rest, dtype=np.float64)
         old_i, old_j, old_rest, old_alive = self._bonds[:4]
-        self._bonds = _bond_arrays(np.concatenate([old_i, bi + n_old]),
-                                   np.concatenate([old_j, bj + n_old]),
-                                   np.concatenate([old_rest, rest]),
-                                   np.concatenate([old_alive, np.ones(bi.size, np.uint8)]),
-                                   n_old + k)
+        self._bonds = _bond_arrays(
+            np.concatenate([old_i, bi + n_old]),
+            np.concatenate([old_j, bj + n_old]),
+            np.concatenate([old_rest, rest]),
+            np.concatenate([old_alive, np.ones(bi.size, np.uint8)]),
+            n_old + k,
+        )
         zeros = np.zeros(k)
         self.x, self.y = np.concatenate([self.x, x]), np.concatenate([self.y, y])
         self.vx, self.vy = np.concatenate([self.vx, vx]), np.concatenate([self.vy, vy])
@@ -578,20 +785,39 @@ class BlockModel:
             setattr(self, name, np.concatenate([getattr(self, name), zeros]))
         self._x_ref, self._y_ref = self.x.copy(), self.y.copy()
         if self._pairs[0].size < 4 * self.n_blocks + 16:
-            self._pairs = (np.empty(4 * self.n_blocks + 16, np.int64),
-                           np.empty(4 * self.n_blocks + 16, np.int64))
+            self._pairs = (
+                np.empty(4 * self.n_blocks + 16, np.int64),
+                np.empty(4 * self.n_blocks + 16, np.int64),
+            )
         self._rebuild_pairs()
-        status = K.prime(self._clock, self.x, self.y, self.vx, self.vy, self._ax, self._ay,
-                         self._afr, self._fx, self._fy, self._blocks, self.surface.layers,
-                         self.surface.geometry, *self._bonds[:4], *self._pairs, self._nlist,
-                         self._fparams, self._info)
+        status = K.prime(
+            self._clock,
+            self.x,
+            self.y,
+            self.vx,
+            self.vy,
+            self._ax,
+            self._ay,
+            self._afr,
+            self._fx,
+            self._fy,
+            self._blocks,
+            self.surface.layers,
+            self.surface.geometry,
+            *self._bonds[:4],
+            *self._pairs,
+            self._nlist,
+            self._fparams,
+            self._info,
+        )
         self._raise_on(status)
 
     def _rebuild_pairs(self):
         r_list = self.params.cutoff * (1.0 + CUTOFF_TOLERANCE) + self._fparams[K.SKIN]
         ptr, adj, adj_id, alive = *self._bonds[4:7], self._bonds[3]
-        while (count := K.find_pairs(self.x, self.y, r_list, ptr, adj, adj_id, alive,
-                                     *self._pairs)) > self._pairs[0].size:
+        while (
+            count := K.find_pairs(self.x, self.y, r_list, ptr, adj, adj_id, alive, *self._pairs)
+        ) > self._pairs[0].size:
             self._grow_pairs(count, rebuild=False)
         # pending: the kernel rebuilds again and recomputes the pair forces at its next step
         # (same list, so the same bits), in case the positions were changed from outside
@@ -614,15 +840,18 @@ class BlockModel:
         if status == K.TOO_CLOSE:
             raise FloatingPointError(
                 f"blocks {i} and {j} came closer than {MIN_DISTANCE_FRACTION} x spacing at "
-                f"step {step} (t = {t:g}): the integration blew up; reduce dt or stiffness")
+                f"step {step} (t = {t:g}): the integration blew up; reduce dt or stiffness"
+            )
         if status == K.NOT_FINITE:
             raise FloatingPointError(
                 f"block {i} has a non-finite position or velocity at step {step} (t = {t:g});"
-                " reduce dt or stiffness")
+                " reduce dt or stiffness"
+            )
         if status == K.STEP_TOO_LONG:
             raise RuntimeError(
                 f"block {i} moved more than half the neighbour-list skin in one step at step "
-                f"{step} (t = {t:g}); reduce dt")
+                f"{step} (t = {t:g}); reduce dt"
+            )
         raise RuntimeError(f"block-model kernel returned unknown status {status}")
 
 
@@ -662,9 +891,12 @@ def _dynamic_friction(dynamic_friction, n):
     """Rows ``mu_dyn_dry, mu_dyn_wet`` of the block properties (-1: the surface's)."""
     if dynamic_friction is None:
         return np.full((2, n), -1.0)
-    dry, wet = (_block_array(name, v, n, min_=0.0)
-                for name, v in zip(("dynamic_friction dry", "dynamic_friction wet"),
-                                   dynamic_friction, strict=True))
+    dry, wet = (
+        _block_array(name, v, n, min_=0.0)
+        for name, v in zip(
+            ("dynamic_friction dry", "dynamic_friction wet"), dynamic_friction, strict=True
+        )
+    )
     if np.any(wet > dry):
         raise ValueError("dynamic_friction: the wet coefficient must be <= the dry one")
     return np.stack([dry, wet])
@@ -673,8 +905,12 @@ def _dynamic_friction(dynamic_friction, n):
 def _close_pairs(x, y, r_max):
     """Pairs ``(i < j)`` closer than ``r_max``, sorted by ``(i, j)``."""
     n = x.size
-    no_bonds = (np.zeros(n + 1, np.int64), np.empty(0, np.int64), np.empty(0, np.int64),
-                np.empty(0, np.uint8))
+    no_bonds = (
+        np.zeros(n + 1, np.int64),
+        np.empty(0, np.int64),
+        np.empty(0, np.int64),
+        np.empty(0, np.uint8),
+    )
     capacity = 8 * n + 16
     while True:
         bi, bj = np.empty(capacity, np.int64), np.empty(capacity, np.int64)
@@ -698,8 +934,15 @@ def _bond_arrays(bi, bj, rest, alive, n):
     adj = np.concatenate([bj, bi])[by_end]
     adj_id = np.concatenate([np.arange(count), np.arange(count)])[by_end]
     ptr = np.searchsorted(ends[by_end], np.arange(n + 1)).astype(np.int64)
-    return (bi.astype(np.int64), bj.astype(np.int64), rest.astype(np.float64),
-            alive.astype(np.uint8), ptr, adj.astype(np.int64), adj_id.astype(np.int64))
+    return (
+        bi.astype(np.int64),
+        bj.astype(np.int64),
+        rest.astype(np.float64),
+        alive.astype(np.uint8),
+        ptr,
+        adj.astype(np.int64),
+        adj_id.astype(np.int64),
+    )
 
 
 def _truncated_normal(rng, mean, sd, n):

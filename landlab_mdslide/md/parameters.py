@@ -146,8 +146,18 @@ def _check(p: Parameters) -> None:
     require(p.mass_mean > 0.0, "mass_mean", "the mean block mass must be > 0")
     for name in ("mass_sd", "friction_sd", "cohesion_sd"):
         require(getattr(p, name) >= 0.0, name, "a standard deviation must be >= 0")
-    for name in ("water_per_step", "w0", "cohesion_mean", "stiffness", "viscosity",
-                 "v_threshold", "mu_s", "mu_slow", "mu_d", "mu_dlow"):
+    for name in (
+        "water_per_step",
+        "w0",
+        "cohesion_mean",
+        "stiffness",
+        "viscosity",
+        "v_threshold",
+        "mu_s",
+        "mu_slow",
+        "mu_d",
+        "mu_dlow",
+    ):
         require(getattr(p, name) >= 0.0, name, "must be >= 0")
     require(p.mu_slow <= p.mu_s, "mu_slow", f"wet static friction must be <= mu_s = {p.mu_s}")
     require(p.mu_dlow <= p.mu_d, "mu_dlow", f"wet dynamic friction must be <= mu_d = {p.mu_d}")

@@ -101,8 +101,7 @@ class Surface:
         >>> [v.tolist() for v in s.zone_of(np.array([0.0, 14.0]), np.array([0.0, 26.0]))]
         [[0, 1], [0, 2]]
         """
-        return cls(x0=0.0, y0=0.0, cell=1.0, layers=layers, affine_map=affine_map,
-                   bounded=bounded)
+        return cls(x0=0.0, y0=0.0, cell=1.0, layers=layers, affine_map=affine_map, bounded=bounded)
 
     @property
     def geometry(self) -> np.ndarray:
