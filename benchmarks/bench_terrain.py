@@ -238,7 +238,7 @@ def _run_case(build, steps, quiet, **component_kwargs):
 
 
 def moved_m3(grid):
-    return float(grid.at_node["landslide__erosion"].sum() * grid.dx * grid.dy)
+    return float(grid.at_node["landslide__cumulative_erosion"].sum() * grid.dx * grid.dy)
 
 
 def failed_cells(grid):
@@ -280,7 +280,7 @@ def case_sources(data):
     valid = grid.status_at_node != grid.BC_NODE_IS_CLOSED
     change = np.where(valid, z - z0, 0.0)
     source = grid.at_node["mass__wasting_id"] > 0
-    deposit = grid.at_node["landslide__deposition"] > 0.01
+    deposit = grid.at_node["landslide__cumulative_deposition"] > 0.01
     row.update(
         case="sources",
         label="Mt. St. Helens, mapped source, 60 x 10 s",

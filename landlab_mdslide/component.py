@@ -943,15 +943,17 @@ class MDShallowLandslider(Component):
     def _routing_now(self):
         """Return the flow routing of the saturated flow.
 
-        FlowAccumulator's fields when the grid has them, else a private D8 one, made again
-        when the elevation changed.
+        FlowAccumulator's fields when the grid has them, else a private D8 one on the ground
+        under the active slides (as :meth:`_gradient`), made again when that ground changed:
+        with ``update_topography`` a moving slide changes the surface every step, the ground
+        only when its patch dissolves.
         """
         grid = self._grid
         names = ("flow__receiver_node", "flow__upstream_node_order", "drainage_area")
         if all(name in grid.at_node for name in names):
             return sw.routing_of(grid)
         valid = self._valid()
-        z = grid.at_node["topographic__elevation"]
+        z = self._ground_elevation()
         z = np.where(valid, z, np.max(z[valid]) + 1.0 if valid.any() else 0.0)
         if self._routing is None or not np.array_equal(z, self._routing_elevation):
             self._routing = sw.routing_of(grid, elevation=z)
@@ -976,6 +978,8 @@ class MDShallowLandslider(Component):
         """Advance the soil water by ``dt`` (``hydrology="topmodel"``)."""
         o, grid = self._options, self._grid
         cell = grid.dx * grid.dy
+        if not (rate_m_per_s.any() or self._unsaturated_m.any() or self._saturated_m.any()):
+            return  # dry soil, no rain: nothing to drain (and no routing to make)
         routing, conductivity, coefficient = self._hydraulics(depth_m)
         u, s, runoff, outflow = sw.drain(
             self._unsaturated_m,
@@ -1076,12 +1080,20 @@ class MDShallowLandslider(Component):
         """
         grid = self._grid
         valid = self._valid()
-        z = grid.at_node["topographic__elevation"]
+        z = np.where(valid, self._ground_elevation(), 0.0)
+        return cp.surface_gradient(grid.shape, grid.dx, grid.dy, z, valid)
+
+    def _ground_elevation(self):
+        """Return the elevation of the ground under the active slides (m).
+
+        The surface less the soil the active patches carry, when that soil is in the surface
+        (``update_topography``).
+        """
+        z = self._grid.at_node["topographic__elevation"]
         if self._options.update_topography:
             ledger = self._ledger
             z = z - (ledger.slide_change_m - ledger.dissolved_change_m)
-        z = np.where(valid, z, 0.0)
-        return cp.surface_gradient(grid.shape, grid.dx, grid.dy, z, valid)
+        return z
 
     def _slope_and_direction(self):
         dzdx, dzdy = self._gradient()
