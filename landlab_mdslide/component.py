@@ -236,9 +236,9 @@ class MDShallowLandslider(Component):
         of ``halo_cells`` around them (default 1.0: the nodes that fail by themselves). A
         larger value also turns ground near failure into blocks, which a slide above then
         pushes: the 2D blocks cannot override them, so on a long slope close to failure the
-        whole slope is bulldozed as one sheet (on the built-in hillslope ``seed_fs=1.3``
-        fails about 1000 nodes as one sheet against about 200 in 2 to 4 landslides with
-        1.0). Ground that is not seeded is overridden: moving blocks slide over it.
+        whole slope is bulldozed as one sheet (in ``mdslide run`` ``seed_fs=1.3`` fails
+        1252 nodes as one sheet, 1.0 fails 320 in 4 landslides). Ground that is not seeded
+        is overridden: moving blocks slide over it.
     halo_cells : int
         Cells added around each unstable patch (default 1).
     failure_displacement_m : float

@@ -176,10 +176,12 @@ def summarise(grid, slider, fields):
         node = int(np.nanargmin(trig))
         area = slider.drainage_area
         rank = 100.0 * float(np.mean(area[grid.core_nodes] < area[node]))
+        # the soil water of a step's end holds through it: a trigger is dated to the step
+        step = " (the hour that starts then)" if slider.options.hydrology == "topmodel" else ""
         first = (
-            f"first trigger: {trig[node] / 3600.0:.2f} h at x = {grid.x_of_node[node]:.0f} "
-            f"m, y = {grid.y_of_node[node]:.0f} m, drainage area {area[node]:.0f} m2 "
-            f"({rank:.0f}th percentile of the core nodes)"
+            f"first trigger: {trig[node] / 3600.0:.2f} h{step} at x = "
+            f"{grid.x_of_node[node]:.0f} m, y = {grid.y_of_node[node]:.0f} m, drainage area "
+            f"{area[node]:.0f} m2 (more than {rank:.0f} % of the core nodes)"
         )
     else:
         first = "first trigger: none"

@@ -239,7 +239,8 @@ def drain(
     # soil that is gone leaves its water: the unsaturated water first
     excess = np.maximum(u0 + s0 - capacity, 0.0)
     from_u = np.minimum(excess, u0)
-    u0, s0 = u0 - from_u, s0 - (excess - from_u)
+    u0 = np.maximum(u0 - from_u, 0.0)
+    s0 = np.maximum(s0 - (excess - from_u), 0.0)  # round-off must not leave -1e-18 of water
     runoff = excess.copy()
     rate = np.where(core, rate_m_per_s, 0.0)
     tau = drainage_time_s(depth_m, porosity, conductivity_m_per_s)
@@ -248,9 +249,10 @@ def drain(
     u1 = u0 * keep + rate * tau * (1.0 - keep)
     room = capacity - s0  # what the unsaturated water may fill
     infiltration_excess = np.maximum(u1 - room, 0.0)
-    u1 -= infiltration_excess
+    u1 = np.maximum(u1 - infiltration_excess, 0.0)
     runoff += infiltration_excess
-    recharge = u0 + rate * dt_s - u1 - infiltration_excess
+    # >= 0 but for round-off (1e-20), which must not reach the blocks as negative water
+    recharge = np.maximum(u0 + rate * dt_s - u1 - infiltration_excess, 0.0)
     s1, store_runoff, outflow_m3 = _saturated_step(
         routing.order,
         routing.receivers,
@@ -259,11 +261,14 @@ def drain(
         np.asarray(coefficient_per_s, dtype=float),
         s0,
         recharge,
-        capacity - u1,
+        capacity,
         float(dt_s),
         float(area_m2),
     )
-    return u1, s1, runoff + store_runoff, outflow_m3
+    # a water table risen to the surface leaves no room for the unsaturated water above it
+    overflow = np.maximum(u1 + s1 - capacity, 0.0)
+    u1 = np.maximum(u1 - overflow, 0.0)
+    return u1, s1, runoff + store_runoff + overflow, outflow_m3
 
 
 @numba.njit(cache=True)

@@ -341,3 +341,30 @@ def test_numpy_scalars_are_accepted_for_dt_and_every_keyword():
 def test_bad_hydrology_keywords_are_rejected(bad):
     with pytest.raises(ValueError, match=list(bad)[0]):
         MDShallowLandslider(planar(), **bad)
+
+
+def test_soil_water_never_goes_negative_through_slides_and_dry_spells():
+    """Round-off once left -1e-18 m of water on a scar, and seeding there crashed."""
+    from landlab_mdslide.synthetic import hillslope_hollow
+
+    grid = hillslope_hollow()
+    rain = grid.add_zeros("rainfall__flux", at="node")
+    slider = MDShallowLandslider(grid, update_topography=True, conductivity_m_per_s=2e-5)
+    lowest = np.inf
+    for hour in range(1, 97):
+        rain[:] = 3.0 if (hour % 24) < 8 else 0.0  # 8 h of 3 mm/h each day
+        slider.run_one_step(3600.0)
+        lowest = min(lowest, slider._unsaturated_m.min(), slider._saturated_m.min())
+    assert grid.at_node["landslide__failed"].any()
+    assert lowest >= 0.0 and grid.at_node["soil_water__depth"].min() >= 0.0
+    assert balance_error(slider) <= 1e-9 * slider.water_balance["in"]
+
+
+def test_a_water_table_at_the_surface_fills_the_pore_space():
+    grid = planar(shape=(8, 4), slope_deg=5.0)
+    _steady(grid, 200.0)  # far more than the soil can pass on
+    core = grid.core_nodes
+    wet = grid.at_node["soil__relative_wetness"][core]
+    assert wet.max() == 1.0
+    full = wet == 1.0
+    assert np.allclose(grid.at_node["soil_water__depth"][core][full], 0.4, rtol=1e-12)
