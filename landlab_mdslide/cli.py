@@ -86,10 +86,35 @@ def _run(args) -> int:
     return 0
 
 
+def _with_client(args, job):
+    """Run ``job(client)``, serially or on Dask.
+
+    Serially with ``--workers 0``, on ``--scheduler``, or on a LocalCluster of ``--workers``
+    single-threaded processes.
+    """
+    if args.scheduler or args.workers == 0:
+        return job(args.scheduler)
+    from dask.distributed import Client, LocalCluster
+
+    with (
+        LocalCluster(
+            n_workers=args.workers, threads_per_worker=1, dashboard_address=None
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        return job(client)
+
+
 def _reproduce(args) -> int:
     from .reproduction import reproduce
 
-    print(f"wrote {reproduce(args.out, report=args.report, seed=args.seed)}")
+    if args.seeds < 2:
+        raise SystemExit("mdslide reproduce: --seeds must be at least 2 (intervals need them)")
+    seeds = range(args.seeds)
+    report = _with_client(
+        args, lambda client: reproduce(args.out, report=args.report, seeds=seeds, client=client)
+    )
+    print(f"wrote {report}")
     return 0
 
 
@@ -112,7 +137,11 @@ def _sweep(args) -> int:
                 f"--param {name}: need a Parameters field and at least one value;"
                 f" fields: {sorted(fields)}"
             )
-    grids = [[float(v) for v in values] for _, *values in args.param]
+
+    def value(name, text):  # each field's own type: bond_rule is a word
+        return text if isinstance(getattr(PAPER, name), str) else float(text)
+
+    grids = [[value(name, v) for v in values] for name, *values in args.param]
     combos = list(itertools.product(*grids))
     params = [
         PAPER.replace(**dict(zip(names, combo, strict=True)))
@@ -123,20 +152,11 @@ def _sweep(args) -> int:
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     kwargs = dict(nx=args.nx, ny=args.ny, n_steps=args.steps, record_every=args.record_every)
-    if args.scheduler or args.workers == 0:
-        ens = run_ensemble(params, seeds, **kwargs, client=args.scheduler)
-    else:
-        from dask.distributed import Client, LocalCluster
-
-        with (
-            LocalCluster(
-                n_workers=args.workers, threads_per_worker=1, dashboard_address=None
-            ) as cluster,
-            Client(cluster) as client,
-        ):
-            ens = run_ensemble(params, seeds, **kwargs, client=client)
+    ens = _with_client(args, lambda client: run_ensemble(params, seeds, **kwargs, client=client))
     ens.to_netcdf(out / "ensemble.nc")
-    first = ens.trigger_time.min("block") / PAPER.dt
+    # trigger times are model times: each member's own dt turns them into steps (dt may be
+    # one of the swept parameters)
+    first = np.rint(ens.trigger_time.min("block") / ens["dt"])
     moved = ens.trigger_time.notnull().mean("block")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     x = ens[names[0]].values
@@ -153,7 +173,7 @@ def _sweep(args) -> int:
         f"seeds = {ens.sizes['member']} members"
     ]
     for k in range(ens.sizes["member"]):
-        setting = ", ".join(f"{n} = {float(ens[n][k]):g}" for n in names)
+        setting = ", ".join(f"{n} = {ens[n].values[k]}" for n in names)
         lines.append(
             f"  {setting}, seed {int(ens.seed[k])}: first trigger "
             f"{float(first[k]):.0f} steps, {100 * float(moved[k]):.0f} % moved"
@@ -223,7 +243,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rep.add_argument("--out", default="docs/reproduction", help="figure folder")
     rep.add_argument("--report", default=None, help="report path (default: <out>.md)")
-    rep.add_argument("--seed", type=int, default=0)
+    rep.add_argument(
+        "--seeds", type=int, default=10, help="seeds per ensemble, 0..N-1 (default 10)"
+    )
+    rep.add_argument(
+        "--workers", type=int, default=0, help="LocalCluster workers (default 0: serial)"
+    )
+    rep.add_argument("--scheduler", default=None, help="address of a running Dask scheduler")
     rep.set_defaults(func=_reproduce)
     sw = sub.add_parser("sweep", help="an ensemble over parameters and seeds (Dask optional)")
     sw.add_argument(

@@ -62,7 +62,9 @@ def _client(client):
     return Client(client), True
 
 
-def run_ensemble(params, seeds, *, nx, ny, n_steps, record_every=1, client=None):
+def run_ensemble(
+    params, seeds, *, nx, ny, n_steps, record_every=1, client=None, member=run_member
+):
     """Run one block model per seed, serially or on Dask, and gather one Dataset.
 
     Parameters
@@ -76,6 +78,11 @@ def run_ensemble(params, seeds, *, nx, ny, n_steps, record_every=1, client=None)
     client : None, dask.distributed.Client or str
         None runs serially here; a Client (e.g. on a ``LocalCluster``) or a scheduler address
         (``"tcp://host:8786"``) runs the members as Dask tasks, retried on failure.
+    member : callable
+        ``member(params, seed, nx, ny, n_steps, record_every) -> Dataset``, a module-level
+        function (Dask sends it by reference): default :func:`run_member`; the paper's
+        report uses :func:`landlab_mdslide.reproduction.paper_member`, which keeps scalar
+        series only.
 
     Returns
     -------
@@ -96,17 +103,17 @@ def run_ensemble(params, seeds, *, nx, ny, n_steps, record_every=1, client=None)
     client, close = _client(client)
     try:
         if client is None:
-            members = [run_member(p, s, **args) for p, s in zip(params, seeds, strict=True)]
+            members = [member(p, s, **args) for p, s in zip(params, seeds, strict=True)]
         else:
             futures = [
                 client.submit(
-                    run_member,
+                    member,
                     p,
                     s,
                     **args,
                     retries=RETRIES,
                     pure=True,
-                    key=f"mdslide-member-{k}-{s}-{hash(p) & 0xFFFFFFFF:x}",
+                    key=f"mdslide-{member.__name__}-{k}-{s}-{hash(p) & 0xFFFFFFFF:x}",
                 )
                 for k, (p, s) in enumerate(zip(params, seeds, strict=True))
             ]

@@ -1,22 +1,44 @@
-"""Regenerate ``docs/reproduction.md``: the paper's experiments at three viscosities.
+"""Regenerate ``docs/reproduction.md``: the paper's experiments as ensembles with intervals.
 
-``mdslide reproduce --out docs/reproduction`` (or :func:`reproduce`) runs the 60 x 20 lattice of
-the paper preset at viscosity 0.05, 0.01 and 0 (seed 0), measures what the paper measures, and
-writes the figures to the output folder and the report beside it. Same seed, same numbers.
+``mdslide reproduce --out docs/reproduction`` (or :func:`reproduce`) runs the 60 x 20 lattice
+of the paper preset at the paper's three viscosities, each as an ensemble of seeds through
+:func:`~landlab_mdslide.ensemble.run_ensemble` (on Dask when a client is given), measures what
+the paper measures on a window of the paper's time scale after the first trigger, and writes
+the figures, the numbers (``numbers.json``) and the report. It also runs the two readings of
+the paper's viscosity and the two bond rules. Same seeds, same numbers.
 """
 
 from __future__ import annotations
 
+import json
+import math
 import pathlib
-from dataclasses import dataclass
 
 import numpy as np
+import xarray as xr
+from scipy import stats
 
 from . import analysis as an
+from .ensemble import run_ensemble
 from .md import PAPER, BlockModel
 
 VISCOSITIES = (0.05, 0.01, 0.0)
-N_STEPS, CHUNK = 15000, 1000
+#: Seeds of every ensemble (the lattice masses and the rough surface of each member).
+SEEDS = tuple(range(10))
+#: Analysis window after the first trigger, in steps: the paper's time scale (its runs last
+#: about 10^3 steps after the first trigger; continuous rain over 15,000 steps makes the
+#: blocks 8.5 times heavier with water and the statistics drift).
+WINDOW_STEPS = 1000
+#: Windows of the sensitivity table (steps after the first trigger).
+WINDOWS = (500, 1000, 2000, 5000)
+#: How the paper's viscosity is read: as the drag coefficient of ``F = -mu v`` (``"force"``)
+#: or per step, ``F = -(mu / dt) v`` (``"per_step"``; the paper's update is written per step).
+READINGS = ("force", "per_step")
+BOND_RULES = ("rest", "cutoff")
+CHUNK = 500
+#: Increments of the mean kinetic energy below this fraction of the largest are round-off
+#: (the water weight of blocks at rest in the "moving" state), not events.
+KE_NOISE_FLOOR = 1e-6
 #: The paper's Table 1 and Table 2 (its values, as printed).
 PAPER_TABLE1 = {
     "gaussian": {
@@ -59,60 +81,385 @@ PAPER_TABLE2 = {
     0.01: {"sse": 26.31, "r2": 0.9816, "adj_r2": 0.9803, "rmse": 1.324, "a": 37.06, "b": -1.485},
     0.0: {"sse": 119.2, "r2": 0.9979, "adj_r2": 0.9976, "rmse": 2.504, "a": 48.33, "b": -1.183},
 }
+#: Which law the paper's Table 1 fits at each viscosity.
+PAPER_KE_LAW = {0.05: "gaussian", 0.01: "lognormal", 0.0: "power_law"}
 
 
-@dataclass
-class _Run:
-    """Scalar series of one run (every step) and a few snapshots."""
-
-    viscosity: float
-    time: np.ndarray
-    mean_speed: np.ndarray
-    mean_ke: np.ndarray
-    n_started: np.ndarray
-    com_shift: np.ndarray
-    layers: np.ndarray  # (time, pair) relative displacement of layers 1-2 and 30-31
-    model: BlockModel
-    snapshots: dict
+#: Steps kept before the first trigger in a member's record.
+PRE_STEPS = 50
 
 
-def _run_experiment(viscosity, seed=0, n_steps=N_STEPS, params=PAPER):
-    """One paper run, recorded every step in chunks (scalars kept, positions at snapshots)."""
-    model = BlockModel.lattice(60, 20, params.replace(viscosity=viscosity), seed=seed)
-    parts, snapshots = [], {}
-    for _ in range(n_steps // CHUNK):
+def paper_member(params, seed, nx, ny, n_steps, record_every=1):
+    """Run one paper lattice until ``n_steps`` steps after its first trigger.
+
+    A member function for :func:`~landlab_mdslide.ensemble.run_ensemble`: the record of every
+    step, reduced to the lattice's scalar series (total kinetic energy, mean speed of the
+    moving blocks, blocks started and moving, bonds broken, centre-of-mass shift) on the
+    steps from :data:`PRE_STEPS` before the first trigger to ``n_steps`` after it (dim
+    ``lag``, steps after the first trigger), so that members of different trigger times
+    stack and an ensemble of long runs fits in memory. The wait for the first trigger runs in
+    chunks of :data:`CHUNK` steps (the quiescent skip makes it cheap).
+
+    Parameters
+    ----------
+    params : Parameters
+        The preset of the member.
+    seed : int
+        The member's seed.
+    nx, ny : int
+        Lattice size.
+    n_steps : int
+        Steps to run after the first trigger (at most ``100 n_steps`` steps before it).
+    record_every : int
+        Must be 1 (onsets need every step).
+
+    Returns
+    -------
+    xarray.Dataset
+        dims ``lag`` and ``block`` (``trigger_lag``: each block's first motion, steps after
+        the lattice's first trigger, NaN if never); attrs ``first_trigger_step`` (-1: none
+        within the budget, and the series are NaN) and ``n_bonds`` as 0-d variables (they
+        survive the stacking of an ensemble).
+
+    Examples
+    --------
+    >>> ds = paper_member(PAPER, 0, 12, 6, 100)
+    >>> ds.sizes["lag"], int(ds.n_started.sel(lag=0)) > 0
+    (151, True)
+    """
+    if record_every != 1:
+        raise ValueError(f"paper_member records every step, got record_every={record_every}")
+    model = BlockModel.lattice(nx, ny, params, seed=seed)
+    parts, first = [], -1
+    while model.step < (100 * n_steps if first < 0 else first + n_steps):
         ds = model.run(CHUNK, record_every=1)
-        rel = an.layer_displacement(ds).values[:, [0, 29]]
         parts.append(
-            (
-                ds.time.values,
-                an.mean_moving_speed(ds).values,
-                an.mean_kinetic_energy(ds).values,
-                ds.n_started.values,
-                ds.com_shift.values,
-                rel,
-            )
+            xr.Dataset(
+                {
+                    "kinetic_energy": ds.kinetic_energy,
+                    "mean_speed": an.mean_moving_speed(ds),
+                    "n_started": ds.n_started,
+                    "n_moving": ds.n_moving,
+                    "n_broken": ds.n_broken,
+                    "com_shift": ds.com_shift,
+                }
+            ).swap_dims(time="step")
         )
-        snapshots[float(ds.time.values[-1])] = ds.isel(time=[-1])
-    cols = [np.concatenate(c) for c in zip(*parts, strict=True)]
-    return _Run(viscosity, *cols, model=model, snapshots=snapshots)
+        started = np.flatnonzero(ds.n_started.values > 0)
+        if first < 0 and started.size:
+            first = int(ds.step.values[started[0]])
+    lags = np.arange(-PRE_STEPS, n_steps + 1)
+    series = xr.concat(parts, dim="step").drop_vars("time")
+    if first >= 0:
+        series = series.reindex(step=first + lags)
+    else:
+        series = (series.isel(step=slice(0, lags.size)) * np.nan).assign_coords(
+            step=lags + 1 + PRE_STEPS
+        )
+    series = series.assign_coords(lag=("step", lags)).swap_dims(step="lag").drop_vars("step")
+    trigger_lag = model.trigger_time / params.dt - first
+    series["trigger_lag"] = ("block", np.where(np.isfinite(trigger_lag), trigger_lag, np.nan))
+    series["first_trigger_step"] = ((), first)
+    series["n_bonds"] = ((), model.n_bonds)
+    return series
 
 
-#: Increments below this fraction of the largest are round-off (e.g. the water weight of
-#: blocks at rest in the "moving" state), not events, and are left out of Table 1.
-KE_NOISE_FLOOR = 1e-6
+# --------------------------------------------------------------------------- ensembles
 
 
-def _ke_samples(run):
-    inc = np.abs(np.diff(run.mean_ke))
-    return inc[inc > KE_NOISE_FLOOR * inc.max()]
+def _ensemble(params, seeds, n_steps, client):
+    return run_ensemble(
+        [params] * len(seeds),
+        list(seeds),
+        nx=60,
+        ny=20,
+        n_steps=n_steps,
+        client=client,
+        member=paper_member,
+    )
 
 
-def _fit(samples, kind):
+def _window(member, window):
+    """Return a member's series on ``[first trigger - 1, first trigger + window]``.
+
+    dims ``time`` (``step`` = steps after the first trigger) and ``block``: what the
+    analysis functions take.
+    """
+    # from the record before the first trigger: an event's gain is measured from there
+    rec = member.sel(lag=slice(-1, window)).rename(lag="time")
+    return rec.assign_coords(step=("time", rec.time.values))
+
+
+def _inter_event(rec):
+    return an.inter_event_times(rec)
+
+
+def _ke_samples(rec, definition):
+    inc = an.kinetic_energy_increments(rec, definition=definition).values
+    inc = inc[np.isfinite(inc)]
+    if definition == "signed":
+        return inc[np.abs(inc) > KE_NOISE_FLOOR * np.abs(inc).max()] if inc.size else inc
+    return inc[inc > KE_NOISE_FLOOR * inc.max()] if inc.size else inc
+
+
+def _try_fit(samples, kind):
+    import warnings
+
+    # curve_fit tries wild parameters on the way: overflows there are not results
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            return an.fit_distribution(samples, kind)
+        except (RuntimeError, ValueError):  # no convergence, or too few samples
+            return None
+
+
+def _member_numbers(member, window, dt):
+    """Measure what the paper measures on one member's window (a flat dict of numbers)."""
+    if int(member.first_trigger_step) < 0:
+        return None
+    rec = _window(member, window)
+    gaps = _inter_event(rec)
+    out = {
+        "first_trigger_step": int(member.first_trigger_step),
+        "blocks_moved": int((member.trigger_lag.values <= window).sum()),
+        "broken_bonds": int(rec.n_broken.values[-1]),
+        "onsets": int(gaps.size + 1),
+        "max_mean_speed": float(np.nanmax(rec.mean_speed.values)),
+        "com_shift": float(rec.com_shift.values[-1]),
+        "t_star": an.centre_of_mass_start_time(  # model time since the start
+            rec.assign_coords(time=(int(member.first_trigger_step) + rec.step) * dt), 0.01
+        ),
+    }
+    fit = _try_fit(gaps, "power_law")
+    out["b_hist"] = fit.coefficients["b"] if fit else math.nan
+    out["r2_hist"] = fit.goodness["r2"] if fit else math.nan
+    out["n_bins"] = int(fit.x.size) if fit else 0
+    geometric = _try_fit(gaps, "exponential")  # the rival law of whole-number gaps
+    out["r2_exp_hist"] = geometric.goodness["r2"] if geometric else math.nan
+    out["exp_beats_power"] = float(
+        bool(fit and geometric and geometric.goodness["r2"] > fit.goodness["r2"])
+    )
     try:
-        return an.fit_distribution(samples, kind)
-    except (RuntimeError, ValueError) as err:  # no convergence: say so in the report
-        return str(err).split("\n")[0]
+        mle = an.fit_power_law(gaps, discrete=True, n_bootstrap=0)
+        out["b_mle"], out["xmin_mle"] = mle.exponent, float(mle.xmin)
+    except ValueError:
+        out["b_mle"], out["xmin_mle"] = math.nan, math.nan
+    for definition in KE_DEFINITIONS:
+        samples = _ke_samples(rec, definition)
+        for kind in an.distributions.KINDS:
+            fit = _try_fit(samples, kind)
+            out[f"ke_{definition}_{kind}_r2"] = fit.goodness["r2"] if fit else math.nan
+            if fit is not None and kind == "gaussian":
+                for name in ("a1", "b1", "c1"):
+                    out[f"ke_{definition}_gaussian_{name}"] = fit.coefficients[name]
+    return out
+
+
+#: The definitions of the kinetic-energy increment compared (``analysis``).
+KE_DEFINITIONS = ("absolute", "signed", "event")
+
+
+def interval(values):
+    """Mean and 95 % confidence interval of the mean (Student t) of the finite ``values``.
+
+    Returns ``(mean, low, high, n)``; NaN where fewer than two values.
+
+    Examples
+    --------
+    >>> [round(v, 3) for v in interval([1.0, 2.0, 3.0])[:3]]
+    [2.0, -0.484, 4.484]
+    """
+    v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
+    if v.size < 2:
+        mean = float(v.mean()) if v.size else math.nan
+        return mean, math.nan, math.nan, int(v.size)
+    half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / math.sqrt(v.size)
+    return float(v.mean()), float(v.mean() - half), float(v.mean() + half), int(v.size)
+
+
+# ------------------------------------------------------------------------- the runs
+
+
+def _viscosity(mu, reading, params=PAPER):
+    return mu if reading == "force" else mu / params.dt
+
+
+def run_ensembles(seeds=SEEDS, client=None):
+    """Every ensemble the report needs: ``{(reading, bond_rule, mu): [member, ...]}``.
+
+    ``("force", "rest")`` members run :data:`WINDOWS`'s longest window (the window table);
+    the others :data:`WINDOW_STEPS`.
+    """
+    runs = {}
+    plan = [
+        ("force", "rest", max(WINDOWS)),
+        ("per_step", "rest", WINDOW_STEPS),
+        ("force", "cutoff", WINDOW_STEPS),
+    ]
+    for reading, rule, n_steps in plan:
+        for mu in VISCOSITIES:
+            if reading == "per_step" and mu == 0.0:
+                continue  # no drag under either reading: the same runs as "force"
+            params = PAPER.replace(viscosity=_viscosity(mu, reading), bond_rule=rule)
+            ens = _ensemble(params, seeds, n_steps, client)
+            runs[reading, rule, mu] = [ens.isel(member=k) for k in range(ens.sizes["member"])]
+    for rule in ("rest",):
+        runs["per_step", rule, 0.0] = runs["force", rule, 0.0]
+    return runs
+
+
+def _numbers(members, window):
+    rows = [_member_numbers(m, window, PAPER.dt) for m in members]
+    return [r for r in rows if r is not None], sum(r is None for r in rows)
+
+
+def summarise(runs):
+    """Aggregate the members' numbers: mean, 95 % interval and range of each, per case."""
+    table = {}
+    for (reading, rule, mu), members in runs.items():
+        windows = WINDOWS if (reading, rule) == ("force", "rest") else (WINDOW_STEPS,)
+        for window in windows:
+            rows, silent = _numbers(members, window)
+            keys = sorted({k for r in rows for k in r})
+            entry = {"n_members": len(members), "no_trigger": silent}
+            for key in keys:
+                values = [r.get(key, math.nan) for r in rows]
+                mean, low, high, n = interval(values)
+                finite = [v for v in values if np.isfinite(v)]
+                entry[key] = {
+                    "mean": mean,
+                    "low": low,
+                    "high": high,
+                    "n": n,
+                    "min": min(finite) if finite else math.nan,
+                    "max": max(finite) if finite else math.nan,
+                    "values": values,
+                }
+            if window == WINDOW_STEPS:
+                entry["ke_best"] = _best_laws(rows)
+            table[f"{reading}/{rule}/{mu:g}/{window}"] = entry
+    return table
+
+
+def _best_laws(rows):
+    """For each KE definition, how many members each law fits best (highest R^2)."""
+    out = {}
+    for definition in KE_DEFINITIONS:
+        counts = dict.fromkeys(an.distributions.KINDS, 0)
+        for r in rows:
+            r2 = {k: r.get(f"ke_{definition}_{k}_r2", math.nan) for k in counts}
+            r2 = {k: v for k, v in r2.items() if np.isfinite(v)}
+            if r2:
+                counts[max(r2, key=r2.get)] += 1
+        out[definition] = counts
+    return out
+
+
+# ------------------------------------------------------------------------ the report
+
+
+def _ci(entry, key, fmt="{:.3g}"):
+    """``mean [low, high]`` of an aggregated number; ``—`` if there is none."""
+    e = entry.get(key)
+    if not e or not np.isfinite(e["mean"]):
+        return "—"
+    if not np.isfinite(e["low"]):
+        return fmt.format(e["mean"])
+    return f"{fmt.format(e['mean'])} [{fmt.format(e['low'])}, {fmt.format(e['high'])}]"
+
+
+def _range(entry, key, fmt="{:.0f}"):
+    e = entry.get(key)
+    if not e or not np.isfinite(e["min"]):
+        return "—"
+    return f"{fmt.format(e['min'])}–{fmt.format(e['max'])}"
+
+
+def _count(entry, key):
+    return int(sum(v == 1.0 for v in entry[key]["values"]))
+
+
+def _case(table, reading="force", rule="rest", mu=0.0, window=WINDOW_STEPS):
+    return table[f"{reading}/{rule}/{mu:g}/{window}"]
+
+
+def _trend(table, key, reading="force", rule="rest", window=WINDOW_STEPS):
+    """Tell whether the ensemble means of ``key`` rise with falling viscosity.
+
+    As the paper's inter-event exponents do; and whether the 95 % intervals of neighbours
+    are apart.
+    """
+    cases = [_case(table, reading, rule, mu, window)[key] for mu in VISCOSITIES]
+    means = [c["mean"] for c in cases]
+    rising = all(a < b for a, b in zip(means, means[1:], strict=False))
+    apart = all(a["high"] < b["low"] for a, b in zip(cases, cases[1:], strict=False))
+    return rising, apart, means
+
+
+def _report_tables(table):
+    lines = {}
+    rows = []
+    for mu in VISCOSITIES:
+        c = _case(table, mu=mu)
+        rows.append(
+            f"| {mu:g} | {_ci(c, 'first_trigger_step', '{:.0f}')} ({_range(c, 'first_trigger_step')}) "
+            f"| {_ci(c, 'blocks_moved', '{:.0f}')} ({_range(c, 'blocks_moved')}) "
+            f"| {_ci(c, 'onsets', '{:.0f}')} "
+            f"| {_ci(c, 'broken_bonds', '{:.1f}')} ({_range(c, 'broken_bonds')}; "
+            f"{sum(v == 0 for v in c['broken_bonds']['values'])} of {c['n_members']} none) "
+            f"| {_ci(c, 'max_mean_speed', '{:.3f}')} | {_ci(c, 't_star', '{:.2f}')} "
+            f"| {_ci(c, 'com_shift', '{:.3f}')} |"
+        )
+    lines["summary"] = "\n".join(rows)
+    rows = []
+    for reading in READINGS:
+        for mu in VISCOSITIES:
+            c = _case(table, reading=reading, mu=mu)
+            rows.append(
+                f"| {reading} | {mu:g} | {PAPER_TABLE2[mu]['b']:.4g} | {_ci(c, 'b_hist')} "
+                f"| {_ci(c, 'r2_hist', '{:.3f}')} | {_ci(c, 'n_bins', '{:.0f}')} "
+                f"| {_ci(c, 'r2_exp_hist', '{:.3f}')} "
+                f"| {_count(c, 'exp_beats_power')} of {c['n_members'] - c['no_trigger']} "
+                f"| {_ci(c, 'b_mle')} | {_ci(c, 'xmin_mle', '{:.1f}')} |"
+            )
+    lines["table2"] = "\n".join(rows)
+    rows = []
+    for mu in VISCOSITIES:
+        cells = [_ci(_case(table, mu=mu, window=w), "b_hist") for w in WINDOWS]
+        rows.append(f"| {mu:g} | {PAPER_TABLE2[mu]['b']:.4g} | " + " | ".join(cells) + " |")
+    lines["windows"] = "\n".join(rows)
+    rows = []
+    for definition in KE_DEFINITIONS:
+        for mu in VISCOSITIES:
+            c = _case(table, mu=mu)
+            best = c["ke_best"][definition]
+            r2 = " | ".join(
+                _ci(c, f"ke_{definition}_{k}_r2", "{:.3f}") for k in an.distributions.KINDS
+            )
+            wins = ", ".join(f"{k} {n}" for k, n in best.items() if n)
+            rows.append(f"| {definition} | {mu:g} | {PAPER_KE_LAW[mu]} | {r2} | {wins or '—'} |")
+    lines["table1"] = "\n".join(rows)
+    rows = []
+    for definition in KE_DEFINITIONS:
+        c = _case(table, mu=0.05)
+        cells = [
+            f"{PAPER_TABLE1['gaussian'][k]:.4g} / {_ci(c, f'ke_{definition}_gaussian_{k}')}"
+            for k in ("a1", "b1", "c1")
+        ]
+        rows.append(f"| {definition} | " + " | ".join(cells) + " |")
+    lines["gauss"] = "\n".join(rows)
+    rows = []
+    for rule in BOND_RULES:
+        for mu in VISCOSITIES:
+            c = _case(table, rule=rule, mu=mu)
+            rows.append(
+                f"| {rule} | {mu:g} | {_ci(c, 'broken_bonds', '{:.1f}')} "
+                f"| {_ci(c, 'blocks_moved', '{:.0f}')} | {_ci(c, 'max_mean_speed', '{:.3f}')} "
+                f"| {_ci(c, 'b_hist')} |"
+            )
+    lines["bonds"] = "\n".join(rows)
+    return lines
 
 
 def _smooth(v, width=101):
@@ -120,17 +467,47 @@ def _smooth(v, width=101):
     return np.convolve(v, np.ones(width) / width, mode="same")
 
 
-def _fukuzono(run):
+def _fukuzono(member):
     """Forecast from the accelerating phase; 'observed' failure = peak of the mean speed."""
-    speed = _smooth(run.mean_speed)
-    t_obs = float(run.time[int(np.argmax(speed))])
-    window = (0.4 * t_obs, 0.85 * t_obs)
-    forecast = an.inverse_velocity_forecast(run.time, speed, window=window)
-    linear = an.inverse_velocity_forecast(run.time, speed, alpha=2.0, window=window)
-    return t_obs, window, forecast, linear
+    t = (int(member.first_trigger_step) + member.lag.values) * PAPER.dt
+    speed = _smooth(member.mean_speed.values)
+    t_obs = float(t[int(np.argmax(speed))])
+    t0 = float(t[PRE_STEPS])
+    window = (t0 + 0.4 * (t_obs - t0), t0 + 0.85 * (t_obs - t0))
+    forecast = an.inverse_velocity_forecast(t, speed, window=window)
+    linear = an.inverse_velocity_forecast(t, speed, alpha=2.0, window=window)
+    return t, speed, t_obs, window, forecast, linear
 
 
-def _figures(runs, out):
+def _drag_margin(member, params=PAPER):
+    """Drag ``mu v`` at the peak mean speed against the net force on a mean sliding block.
+
+    The net force of a sliding block is gravity less its dynamic friction, ``m* g (sin a -
+    mu_d(w) cos a)``, with its water ``w`` of the uniform rain at that step and ``mu_d(w)``
+    decayed as paper eq. 4: drag changes the motion when it is a sizeable part of that
+    margin, not of the whole friction force.
+    """
+    member = member.sel(lag=slice(0, WINDOW_STEPS))  # the analysis window
+    speed = member.mean_speed.values
+    k = int(np.nanargmax(speed))
+    step = int(member.first_trigger_step) + int(member.lag.values[k])
+    water = params.water_per_step * step
+    m_star = params.mass_mean + water
+    decay = math.exp(-water / params.water_ref)
+    mu_d = params.mu_dlow + (params.mu_d - params.mu_dlow) * decay
+    a = params.slope_rad
+    margin = m_star * params.g * abs(math.sin(a) - mu_d * math.cos(a))
+    friction = m_star * params.g * math.cos(a) * mu_d
+    drag = params.viscosity * float(speed[k])
+    return {"drag": drag, "margin": margin, "friction": friction, "step": step}
+
+
+def _figures(runs, table, out):
+    with np.errstate(all="ignore"):  # curves of laws that do not fit may be NaN: not errors
+        return _draw(runs, table, out)
+
+
+def _draw(runs, table, out):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -142,58 +519,89 @@ def _figures(runs, out):
         fig.savefig(out / name, dpi=100)
         plt.close(fig)
 
+    first = {mu: runs["force", "rest", mu][0] for mu in VISCOSITIES}
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True, constrained_layout=True)
-    for ax, run in zip(axes, runs, strict=True):
-        ax.plot(run.time, run.mean_speed, lw=0.8)
+    for ax, mu in zip(axes, VISCOSITIES, strict=True):
+        for member in runs["force", "rest", mu][:5]:
+            ax.plot(member.lag, member.mean_speed, lw=0.7, label=f"seed {int(member.seed)}")
         ax.set_ylabel("mean speed")
-        ax.set_title(f"viscosity mu = {run.viscosity}", fontsize="small")
-    axes[-1].set_xlabel("time")
+        ax.set_title(f"viscosity mu = {mu}", fontsize="small")
+    axes[0].legend(fontsize="x-small", ncol=5)
+    axes[-1].set_xlabel("steps after the first trigger")
     save(fig, "mean_velocity.png")
 
-    fig, axes = plt.subplots(2, 2, figsize=(10, 8), constrained_layout=True)
-    panels = [
-        (runs[0], "gaussian"),
-        (runs[1], "lognormal"),
-        (runs[2], "exponential"),
-        (runs[2], "power_law"),
-    ]
-    for ax, (run, kind) in zip(axes.ravel(), panels, strict=True):
-        fit = _fit(_ke_samples(run), kind)
-        if isinstance(fit, str):
-            ax.text(
-                0.5,
-                0.5,
-                f"{kind}: no fit\n{fit}",
-                ha="center",
-                transform=ax.transAxes,
-                fontsize="small",
+    fig, axes = plt.subplots(3, 3, figsize=(12, 10), constrained_layout=True)
+    for row, definition in zip(axes, KE_DEFINITIONS, strict=True):
+        for ax, mu in zip(row, VISCOSITIES, strict=True):
+            samples = np.concatenate(
+                [
+                    _ke_samples(_window(m, WINDOW_STEPS), definition)
+                    for m in runs["force", "rest", mu]
+                ]
             )
-        else:
-            plot.plot_distribution(fit, ax=ax)
-        ax.set_title(f"|KE increment|, mu = {run.viscosity}, {kind}", fontsize="small")
+            fit = _try_fit(samples, PAPER_KE_LAW[mu])
+            if fit is None:
+                ax.text(
+                    0.5, 0.5, f"{PAPER_KE_LAW[mu]}: no fit", ha="center", transform=ax.transAxes
+                )
+            else:
+                plot.plot_distribution(fit, ax=ax)
+                if PAPER_KE_LAW[mu] == "gaussian":
+                    ax.set_xscale("linear")
+                    ax.set_yscale("linear")
+                ax.legend(fontsize="xx-small")
+            ax.set_title(f"{definition} KE increments, mu = {mu}, all seeds", fontsize="small")
     save(fig, "ke_increments.png")
 
     fig, axes = plt.subplots(1, 3, figsize=(12, 4), constrained_layout=True)
-    for ax, run in zip(axes, runs, strict=True):
-        dt = np.diff(np.flatnonzero(run.n_started > 0))
-        plot.plot_distribution(an.fit_distribution(dt, "power_law"), ax=ax)
-        ax.set_title(f"inter-event times [steps], mu = {run.viscosity}", fontsize="small")
+    for ax, mu in zip(axes, VISCOSITIES, strict=True):
+        gaps = np.concatenate(
+            [_inter_event(_window(m, WINDOW_STEPS)) for m in runs["force", "rest", mu]]
+        )
+        plot.plot_distribution(an.fit_distribution(gaps, "power_law"), ax=ax)
+        ax.legend(fontsize="xx-small")
+        ax.set_title(f"inter-event times [steps], mu = {mu}, all seeds", fontsize="small")
     save(fig, "inter_event_times.png")
 
-    t_obs, window, forecast, _ = _fukuzono(runs[2])
+    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+    x = np.arange(len(VISCOSITIES))
+    for shift, reading in zip((-0.1, 0.1), READINGS, strict=True):
+        cases = [_case(table, reading=reading, mu=mu)["b_hist"] for mu in VISCOSITIES]
+        mean = np.array([c["mean"] for c in cases])
+        err = np.array([[c["mean"] - c["low"], c["high"] - c["mean"]] for c in cases]).T
+        ax.errorbar(
+            x + shift,
+            mean,
+            yerr=err,
+            fmt="o",
+            capsize=4,
+            label=f"ours, viscosity read {reading.replace('_', ' ')}",
+        )
+    ax.plot(x, [PAPER_TABLE2[mu]["b"] for mu in VISCOSITIES], "k*", ms=10, label="paper")
+    ax.set_xticks(x, [f"mu = {mu:g}" for mu in VISCOSITIES])
+    ax.set_ylabel("inter-event exponent b (unit bins)")
+    ax.legend(fontsize="small")
+    save(fig, "exponent_vs_viscosity.png")
+
+    t, speed, t_obs, window, forecast, _ = _fukuzono(first[0.0])
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-    plot.plot_inverse_velocity(forecast, runs[2].time, _smooth(runs[2].mean_speed), ax=ax)
+    plot.plot_inverse_velocity(forecast, t, speed, ax=ax)
     ax.axvline(t_obs, color="tab:red", label=f"observed peak t = {t_obs:.1f}")
     ax.set_ylim(0, 30)
     ax.legend(fontsize="x-small")
     save(fig, "fukuzono.png")
 
     fig, axes = plt.subplots(2, 1, figsize=(10, 7), constrained_layout=True)
-    run = runs[2]
-    snap = run.snapshots[min(run.snapshots, key=lambda t: abs(t - t_obs))]
+    model = BlockModel.lattice(60, 20, PAPER.replace(viscosity=0.0), seed=0)
+    parts = [model.run(1000, record_every=1) for _ in range(3)]
+    snap = parts[-1].isel(time=[-1])
     plot.plot_blocks(snap, ax=axes[0], size=4)
-    axes[1].plot(run.time, run.layers[:, 0], label="layers x1-x2")
-    axes[1].plot(run.time, run.layers[:, 1], label="layers x30-x31")
+    for k, label in ((0, "layers x1-x2"), (29, "layers x30-x31")):
+        axes[1].plot(
+            np.concatenate([p.time.values for p in parts]),
+            np.concatenate([an.layer_displacement(p).values[:, k] for p in parts]),
+            label=label,
+        )
     axes[1].set_xlabel("time")
     axes[1].set_ylabel("relative mean displacement")
     axes[1].legend(fontsize="small")
@@ -207,273 +615,349 @@ def _figures(runs, out):
         ax=ax,
     )
     save(fig, "trigger_time_vs_slope.png")
+    return {"fukuzono": (t_obs, window, forecast, _)}
 
 
-def _table1(runs):
-    samples = [_ke_samples(r) for r in runs]
-    ours = {
-        "gaussian": _fit(samples[0], "gaussian"),
-        "lognormal": _fit(samples[1], "lognormal"),
-        "exponential": _fit(samples[2], "exponential"),
-        "power_law": _fit(samples[2], "power_law"),
-    }
-    head = (
-        "| KDE | mu = 0.05 (Gauss) paper | ours | mu = 0.01 (log-normal) paper | ours | "
-        "mu = 0 exponential paper | ours | mu = 0 power law paper | ours |"
-    )
-    lines = [head, "|" + "---|" * 9]
-    rows = [
-        ("SSE", "sse"),
-        ("R-square", "r2"),
-        ("Adj. R-square", "adj_r2"),
-        ("RMSE", "rmse"),
-        ("a1 / a", ("a1", "a")),
-        ("b1 / b", ("b1", "b")),
-        ("c1", ("c1",)),
-    ]
-    for label, key in rows:
-        cells = []
-        for kind in ("gaussian", "lognormal", "exponential", "power_law"):
-            keys = key if isinstance(key, tuple) else (key,)
-            paper = next((PAPER_TABLE1[kind][k] for k in keys if k in PAPER_TABLE1[kind]), None)
-            fit = ours[kind]
-            if isinstance(fit, str):
-                mine = "no fit"
-            else:
-                values = {**fit.goodness, **fit.coefficients}
-                mine = next((f"{values[k]:.4g}" for k in keys if k in values), "—")
-            cells += ["—" if paper is None else f"{paper:.4g}", mine]
-        lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    matrix = ["| mu | " + " | ".join(an.distributions.KINDS) + " |", "|---|---|---|---|---|"]
-    for run, s in zip(runs, samples, strict=True):
-        r2 = []
-        for kind in an.distributions.KINDS:
-            fit = _fit(s, kind)
-            r2.append("no fit" if isinstance(fit, str) else f"{fit.goodness['r2']:.3f}")
-        matrix.append(f"| {run.viscosity} | " + " | ".join(r2) + " |")
-    return lines, matrix, samples
-
-
-def _table2(runs):
-    lines = [
-        "| T_r distribution (power law) | mu = 0.05 paper | ours | mu = 0.01 paper | ours | "
-        "mu = 0 paper | ours |",
-        "|" + "---|" * 7,
-    ]
-    fits = {
-        r.viscosity: an.fit_distribution(np.diff(np.flatnonzero(r.n_started > 0)), "power_law")
-        for r in runs
-    }
-    for label, key in [
-        ("SSE", "sse"),
-        ("R-square", "r2"),
-        ("Adj. R-square", "adj_r2"),
-        ("RMSE", "rmse"),
-        ("a", "a"),
-        ("b", "b"),
-    ]:
-        cells = []
-        for mu in VISCOSITIES:
-            values = {**fits[mu].goodness, **fits[mu].coefficients}
-            cells += [f"{PAPER_TABLE2[mu][key]:.4g}", f"{values[key]:.4g}"]
-        lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    return lines, fits
-
-
-def reproduce(out="docs/reproduction", report=None, seed=0):
-    """Run the experiments, write the figures into ``out`` and the report.
+def reproduce(out="docs/reproduction", report=None, seeds=SEEDS, client=None, seed=None):
+    """Run the ensembles, write the figures and ``numbers.json`` into ``out``, and the report.
 
     The report goes to ``report`` (default ``<out>.md``). Returns the report's path.
 
+    Parameters
+    ----------
+    out : str or path
+        Folder of the figures and of ``numbers.json``.
+    report : str or path, optional
+        The Markdown report (default ``<out>.md``).
+    seeds : sequence of int
+        The seeds of every ensemble (default :data:`SEEDS`, 10).
+    client : dask.distributed.Client or str, optional
+        Run the members as Dask tasks (same numbers).
+    seed : int, optional
+        Deprecated: one seed; use ``seeds``.
+
     Examples
     --------
-    About 40 s on a laptop; ``tests/test_reproduction.py`` runs it and checks that the
-    committed report is exactly what it writes.
+    About two minutes on this project's 2-core machine; ``tests/test_reproduction.py`` runs
+    it and checks the committed report's numbers within tolerances.
 
     >>> reproduce("docs/reproduction")  # doctest: +SKIP
     PosixPath('docs/reproduction.md')
     """
+    if seed is not None:
+        import warnings
+
+        warnings.warn(
+            "reproduce(seed=...) is deprecated: give seeds=[...]", FutureWarning, stacklevel=2
+        )
+        seeds = (int(seed),)
+    seeds = tuple(int(s) for s in seeds)
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     report = pathlib.Path(report) if report else out.with_suffix(".md")
-    runs = [_run_experiment(mu, seed=seed) for mu in VISCOSITIES]
-    scaled = [_run_experiment(20 * mu, seed=seed, n_steps=6000) for mu in VISCOSITIES]
-    _figures(runs, out)
-    table1, matrix, _ = _table1(runs)
-    table2, fits2 = _table2(runs)
-    t_obs, window, forecast, linear = _fukuzono(runs[2])
+    runs = run_ensembles(seeds, client)
+    table = summarise(runs)
+    extra = _figures(runs, table, out)
+    t_obs, window, forecast, linear = extra["fukuzono"]
+    drag = _drag_margin(runs["force", "rest", 0.05][0])
+    (out / "numbers.json").write_text(
+        json.dumps(
+            {
+                "seeds": list(seeds),
+                "window_steps": WINDOW_STEPS,
+                "windows": list(WINDOWS),
+                "cases": table,
+                "drag": drag,
+                "fukuzono": {
+                    "t_obs": t_obs,
+                    "window": list(window),
+                    "alpha": forecast.alpha,
+                    "t_failure_linear": linear.t_failure,
+                },
+            },
+            indent=1,
+            default=float,
+        )
+        + "\n"
+    )
+    report.write_text(_report_text(table, seeds, out, report, drag, extra))
+    return report
+
+
+def _say(rising, apart):
+    if rising and apart:
+        return "holds: the means follow it and neighbouring 95 % intervals are apart"
+    if rising:
+        return "the means follow it, but the 95 % intervals overlap: not resolved"
+    return "does not hold"
+
+
+def _verdicts(table):
+    """Make the report's closing list, each line from the numbers."""
+    lines = []
+    first = [_case(table, mu=mu)["first_trigger_step"] for mu in VISCOSITIES]
+    low, high = min(c["min"] for c in first), max(c["max"] for c in first)
+    lines.append(
+        f"* **First triggers between 80 and 180 steps** (paper): ours from {low:.0f} to "
+        f"{high:.0f} over every seed: {'holds' if 80 <= low and high <= 180 else 'does not hold'}."
+    )
+    n = _case(table, mu=0.0)["n_members"]
+    cracked = {
+        rule: [
+            sum(v > 0 for v in _case(table, rule=rule, mu=mu)["broken_bonds"]["values"])
+            for mu in VISCOSITIES
+        ]
+        for rule in BOND_RULES
+    }
+    lines.append(
+        "* **Fractures at every viscosity** (paper, one run each): bonds break in "
+        f"{', '.join(map(str, cracked['rest']))} of {n} seeds at μ = 0.05, 0.01, 0 with bonds "
+        f"by rest length, and in {', '.join(map(str, cracked['cutoff']))} of {n} under the "
+        "paper's literal single cutoff (diagonals leave at any stretch): "
+        + (
+            "holds under both rules"
+            if min(cracked["rest"]) == n
+            else "holds for every seed only under the literal rule"
+            if min(cracked["cutoff"]) == n
+            else "not for every seed"
+        )
+        + "."
+    )
+    rising, apart, means = _trend(table, "max_mean_speed")
+    lines.append(
+        "* **The final acceleration grows as the viscosity falls** (paper's mean-velocity "
+        f"figures): peak mean speeds {', '.join(f'{m:.3f}' for m in means)} for μ = 0.05, "
+        f"0.01, 0: {_say(rising, apart)}."
+    )
+    rising, apart, means = _trend(table, "b_hist")
+    rising_p, apart_p, means_p = _trend(table, "b_hist", reading="per_step")
+    lines.append(
+        "* **The inter-event exponent steepens with viscosity** (paper: −2.508, −1.485, "
+        "−1.183 for μ = 0.05, 0.01, 0). With the viscosity read as a force coefficient, ours "
+        f"are {', '.join(f'{m:.2f}' for m in means)}: {_say(rising, apart)}. Read per step "
+        f"(μ/Δt), ours are {', '.join(f'{m:.2f}' for m in means_p)}: {_say(rising_p, apart_p)}."
+    )
+    better = sum(_count(_case(table, mu=mu), "exp_beats_power") for mu in VISCOSITIES)
+    r2 = ", ".join(f"{_case(table, mu=mu)['r2_hist']['mean']:.2f}" for mu in VISCOSITIES)
+    lines.append(
+        "* **Inter-event times follow a power law** (paper, R² 0.98–0.998 on its unit bins): "
+        f"on unit bins a power law fits ours with R² "
+        f"{r2}, "
+        f"but a geometric law (exponential on unit bins) fits better in {better} of "
+        f"{len(VISCOSITIES) * n} members"
+        + (
+            ": the gaps are closer to geometric than to a power law (the maximum-likelihood "
+            "exponent above its estimated cut-off, Table 2, says the same: the tail is "
+            "steeper than the histogram's slope)."
+            if 2 * better > len(VISCOSITIES) * n
+            else ": the power law holds against the geometric law."
+        )
+    )
+    for definition in KE_DEFINITIONS:
+        best = [_case(table, mu=mu)["ke_best"][definition] for mu in VISCOSITIES]
+        top = [max(b, key=b.get) for b in best]
+        follows = all(t == PAPER_KE_LAW[mu] for t, mu in zip(top, VISCOSITIES, strict=True))
+        lines.append(
+            f"* **Gauss → log-normal → power law of the KE increments** ({definition} "
+            f"definition): the law that fits most seeds best is {', '.join(top)} at μ = 0.05, "
+            f"0.01, 0: {'holds' if follows else 'does not hold'}."
+        )
+    return "\n".join(lines)
+
+
+def _report_text(table, seeds, out, report, drag, extra):
+    rel = lambda p: p.relative_to(report.parent) if p.is_relative_to(report.parent) else p  # noqa: E731
+    names = (
+        "mean_velocity.png",
+        "ke_increments.png",
+        "inter_event_times.png",
+        "exponent_vs_viscosity.png",
+        "fukuzono.png",
+        "blocks_and_layers.png",
+        "trigger_time_vs_slope.png",
+    )
+    fig = {n: rel(out / n) for n in names}
+    t_obs, window, forecast, linear = extra["fukuzono"]
     if forecast.alpha < 1.01:
         voight = (
             "Voight's law with α free runs to its bound α → 1 (exponential rather than "
-            "finite-time acceleration) and gives no meaningful failure time "
-            "(the fitted t_f, far beyond the run, is not reported: it depends on the "
-            "optimiser's path, and so on the numpy and scipy versions)"
+            "finite-time acceleration) and gives no meaningful failure time"
+        )
+    elif forecast.alpha > 9.99:
+        voight = (
+            f"Voight's law with α free runs to its upper bound α = 10 (t_f = "
+            f"{forecast.t_failure:.1f}, {100 * (forecast.t_failure / t_obs - 1):+.1f} % from "
+            "the observed peak): the fit has no interior optimum, so the forecast is not a "
+            "measurement"
         )
     else:
         voight = (
-            f"Voight's law with α free forecasts t_f = {forecast.t_failure:.1f} ± "
-            f"{forecast.t_failure_sd:.1f} with α = {forecast.alpha:.2f} "
-            f"({100 * (forecast.t_failure / t_obs - 1):+.1f} % from the observed peak)"
+            f"Voight's law with α free forecasts t_f = {forecast.t_failure:.1f} with "
+            f"α = {forecast.alpha:.2f} ({100 * (forecast.t_failure / t_obs - 1):+.1f} % "
+            "from the observed peak)"
         )
-    v_max = [float(np.nanmax(r.mean_speed)) for r in runs]
-    drag = VISCOSITIES[0] * v_max[0]
-    weight = PAPER.mass_mean * PAPER.g * np.cos(PAPER.slope_rad) * PAPER.mu_dlow
-    rel = lambda p: p.relative_to(report.parent) if p.is_relative_to(report.parent) else p  # noqa: E731
-    fig = {
-        name: rel(out / name)
-        for name in (
-            "mean_velocity.png",
-            "ke_increments.png",
-            "inter_event_times.png",
-            "fukuzono.png",
-            "blocks_and_layers.png",
-            "trigger_time_vs_slope.png",
-        )
-    }
-    summary = []
-    for r in runs:
-        trig = r.model.trigger_time / PAPER.dt
-        t_star = an.centre_of_mass_start_time(_as_ds(r), 0.01)
-        summary.append(
-            f"| {r.viscosity} | {int(np.nanmin(trig))} | {int(np.isfinite(trig).sum())} | "
-            f"{int((r.n_started > 0).sum())} | {r.model.n_broken} | {np.nanmax(r.mean_speed):.3f}"
-            f" | {t_star:.2f} | {r.com_shift[-1]:.2f} |"
-        )
-    sens = []
-    for r in scaled:
-        b = an.fit_distribution(np.diff(np.flatnonzero(r.n_started > 0)), "power_law")
-        sens.append(
-            f"| {r.viscosity:g} | {np.nanmax(r.mean_speed):.3f} | {r.model.n_broken} | "
-            f"{b.coefficients['b']:.3f} | {b.goodness['r2']:.3f} |"
-        )
-    text = REPORT.format(
-        steps=N_STEPS,
-        seed=seed,
+    lines = _report_tables(table)
+    return REPORT.format(
+        n=len(seeds),
+        seeds=f"{seeds[0]}–{seeds[-1]}" if len(seeds) > 1 else seeds[0],
+        window=WINDOW_STEPS,
+        windows=", ".join(map(str, WINDOWS)),
         fig=fig,
-        summary="\n".join(summary),
-        table1="\n".join(table1),
-        matrix="\n".join(matrix),
-        table2="\n".join(table2),
-        b=[f"{fits2[mu].coefficients['b']:.3f}" for mu in VISCOSITIES],
+        summary=lines["summary"],
+        table2=lines["table2"],
+        windows_table=lines["windows"],
+        window_head=" | ".join(f"{w} steps" for w in WINDOWS),
+        window_rule="|---" * (len(WINDOWS) + 2) + "|",
+        table1=lines["table1"],
+        gauss=lines["gauss"],
+        bonds=lines["bonds"],
+        verdicts=_verdicts(table),
         t_obs=t_obs,
         w0=window[0],
         w1=window[1],
         voight=voight,
         tf_lin=linear.t_failure,
         err_lin=100 * (linear.t_failure / t_obs - 1),
-        sens="\n".join(sens),
+        drag=drag["drag"],
+        margin=drag["margin"],
+        friction=drag["friction"],
+        drag_margin=100 * drag["drag"] / drag["margin"],
+        drag_friction=100 * drag["drag"] / drag["friction"],
+        drag_verdict=(
+            "Drag that large changes how a slide accelerates: it is not negligible."
+            if drag["drag"] > 0.1 * drag["margin"]
+            else "Even against the margin the drag is small: the viscosity hardly changes "
+            "how the slide accelerates in this preset."
+        ),
         floor=KE_NOISE_FLOOR,
-        vmax=[f"{v:.2f}" for v in v_max],
-        drop=100 * (1 - v_max[0] / v_max[2]),
-        drag=drag,
-        friction=weight,
-        ratio=weight / drag,
     )
-    report.write_text(text)
-    return report
-
-
-def _as_ds(run):
-    import xarray as xr
-
-    return xr.Dataset({"com_shift": ("time", run.com_shift)}, coords={"time": run.time})
 
 
 REPORT = """# Reproduction of the paper's experiments
 
-Generated by `mdslide reproduce --out docs/reproduction` (seed {seed}; same seed, same
-numbers). The paper preset (`docs/model.md`) on a 60 × 20 lattice, {steps} steps of
-`dt = 0.01`, recorded every step, at the paper's three viscosities. The paper does not list
-all of its parameters, so this is a reproduction of its *qualitative* claims with our preset,
-not of its numbers; its values stand beside ours for reference.
+Generated by `mdslide reproduce --out docs/reproduction`: the paper preset (`docs/model.md`) on
+a 60 × 20 lattice, `dt = 0.01`, recorded every step, at the paper's three viscosities, each an
+ensemble of {n} seeds ({seeds}) run through `run_ensemble` (on Dask with `--scheduler` or
+`--workers`; same numbers). Every number below is the ensemble mean with its 95 % confidence
+interval (Student t over the seeds) in brackets; ranges over the seeds in parentheses. All
+numbers are also in `numbers.json` beside the figures. The paper does not list all of its
+parameters and reports single runs, so this checks its *qualitative* claims with our preset;
+its values stand beside ours for reference.
 
-## What happens
+**The window.** Statistics are taken over the {window} steps after each member's first
+trigger, the paper's time scale (its runs last about 10³ steps after the first trigger).
+Over longer windows continuous rain keeps loading the blocks (after 15,000 steps they carry
+8.5 times their dry mass in water) and the statistics drift: see the window table.
 
-| viscosity | first trigger (step) | blocks ever moved | steps with onsets | broken bonds | max mean speed | T* (ε = 0.01) | final COM shift |
+## What happens (viscosity as a force coefficient, bonds by rest length)
+
+| viscosity | first trigger (step) | blocks moved | onsets | broken bonds | max mean speed | T* (ε = 0.01) | COM shift |
 |---|---|---|---|---|---|---|---|
 {summary}
 
 ![mean velocity]({fig[mean_velocity.png]})
 
-First triggers fall in the paper's 80–180 steps. The mean-velocity curves have the shapes the
-paper describes: at μ = 0.05 phases of acceleration and deceleration (stick-slip-like), at
-μ = 0.01 acceleration phases, and at μ = 0 a rapid final acceleration. Fractures (broken bonds,
-gaps between layers) and detachment of the toe appear in all three.
+Mean speed of the moving blocks after the first trigger, five seeds per viscosity.
 
 ![blocks and layers]({fig[blocks_and_layers.png]})
 
-Above: the lattice at the time of the μ = 0 velocity peak (static red, moving green). Below:
+Above: the lattice at μ = 0, seed 0, after 3,000 steps (static red, moving green). Below:
 relative mean displacement between layers 1–2 (upslope edge) and 30–31 (centre), as in the
 paper's figure 21: a jump marks a fracture between the two layers.
 
 ![triggering time against slope]({fig[trigger_time_vs_slope.png]})
 
 Analytic triggering time of a mean block (eq. int4, corrected) against slope for four
-cohesions, the paper's figure 3a: steeper slopes and weaker cohesion trigger sooner, and below
-a slope that rises with cohesion a block never triggers.
-
-## Table 1: kinetic-energy increments
-
-Samples: absolute increments of the mean kinetic energy per block between successive steps,
-above a noise floor of {floor:g} times the largest (smaller ones are round-off, not events).
-Histograms and fits as in `landlab_mdslide.analysis.distributions` (equal-width bins for
-Gauss, log-normal and exponential, logarithmic bins for the power law). Layout as the paper's
-Table 1, paper's value then ours.
-
-{table1}
-
-R-square of every law for every viscosity (which law fits best):
-
-{matrix}
-
-![KE increments]({fig[ke_increments.png]})
+cohesions, the paper's figure 3a.
 
 ## Table 2: inter-event times
 
-Samples: steps between successive steps at which at least one block starts to move;
-power-law fit on logarithmic bins.
+Samples: the steps between successive steps at which at least one block starts to move
+(re-triggers of blocks that had stopped count as onsets, as in the paper's "new events").
+They are whole numbers of steps, so the histogram has **unit-width bins**, which the paper's
+own tables imply (SSE / RMSE² gives 12, 17 and 21 bins for its Table 2); logarithmic bins
+narrower than one step would divide by their width and steepen the exponent by about one.
+`b` is the exponent of `a x^b` fitted to that histogram with the paper's MATLAB-style
+goodness of fit; `b (MLE)` is the discrete maximum-likelihood exponent with its estimated
+lower cut-off `x_min` (Clauset, Shalizi & Newman 2009), the estimator that does not depend
+on bins. Whole-number gaps have a rival law, the geometric (an exponential on unit bins):
+its R-square stands beside, with the number of seeds it fits better. The viscosity is read
+two ways: as the coefficient of `F = −μ v` (`force`), or per
+step, `F = −(μ/Δt) v` (`per_step`: the paper writes its update per step).
 
+| reading | viscosity | paper b | b (unit bins) | R-square | bins | R² exponential | exponential fits better | b (MLE) | x_min |
+|---|---|---|---|---|---|---|---|---|---|
 {table2}
+
+![exponent against viscosity]({fig[exponent_vs_viscosity.png]})
 
 ![inter-event times]({fig[inter_event_times.png]})
 
-## Fukuzono / Voight forecast (μ = 0)
+How the exponent (unit bins) moves with the window (steps after the first trigger):
+
+| viscosity | paper | {window_head} |
+{window_rule}
+{windows_table}
+
+## Table 1: kinetic-energy increments
+
+The increments of the kinetic energy are defined three ways (`analysis.kinetic_energy_increments`):
+`absolute`, the size of the change of the mean kinetic energy per block between steps (the
+earlier definition: its histogram always peaks at zero, so a Gaussian peaked away from zero,
+like the paper's at μ = 0.05, cannot be fitted by construction); `signed`, the change itself;
+`event`, the kinetic energy gained from each onset to the end of its rise. Changes below
+{floor:g} times the largest are round-off, not events. For each definition and viscosity: the
+law the paper fits, the R-square of each law (mean [95 % interval]), and how many seeds each
+law fits best.
+
+| definition | viscosity | paper's law | R² gaussian | R² lognormal | R² exponential | R² power law | best law (seeds) |
+|---|---|---|---|---|---|---|---|
+{table1}
+
+Gaussian coefficients at μ = 0.05, paper / ours (`a1 exp(−((x − b1)/c1)²)`; our energies are
+in the preset's units, so only the shapes compare):
+
+| definition | a1 | b1 | c1 |
+|---|---|---|---|
+{gauss}
+
+![KE increments]({fig[ke_increments.png]})
+
+Above: the increments of all seeds pooled, one row per definition, each fitted with the law
+the paper fits at that viscosity ("no fit": the fit does not converge on that sample).
+
+## The bond rule
+
+`bond_rule="rest"` (default) breaks a bond stretched past `rest × r_c / R`, the strain the
+cutoff allows an axial pair; `"cutoff"` is the paper's literal single cutoff, under which a
+diagonal bond leaves at any stretch.
+
+| bond rule | viscosity | broken bonds | blocks moved | max mean speed | b (unit bins) |
+|---|---|---|---|---|---|
+{bonds}
+
+## Fukuzono / Voight forecast (μ = 0, seed 0)
 
 The observed failure is taken as the peak of the smoothed (101-step running mean) speed of
-the moving blocks, at t = {t_obs:.1f}. Voight's law fitted to 1/v over the window
-[{w0:.1f}, {w1:.1f}] (from 40 % to 85 % of that time): {voight}. Fukuzono's linear rule
-(α = 2) on the same window gives t_f = {tf_lin:.1f} ({err_lin:+.1f} % from the observed peak).
+the moving blocks, at t = {t_obs:.1f}. Over the window [{w0:.1f}, {w1:.1f}] (from 40 % to
+85 % of the way from the first trigger to that peak): {voight}. Fukuzono's linear rule
+(α = 2) on the same window gives t_f = {tf_lin:.1f} ({err_lin:+.1f} % from the observed
+peak).
 
 ![Fukuzono]({fig[fukuzono.png]})
 
-## Sensitivity: viscosity twenty times larger
+## Drag against the force that drives the slide
 
-| viscosity | max mean speed | broken bonds | inter-event exponent b | R-square |
-|---|---|---|---|---|
-{sens}
+At μ = 0.05 (seed 0) and the highest mean speed in the window, the drag `μ v` is {drag:.4f} per block. The
+whole dynamic friction is {friction:.3f} ({drag_friction:.1f} % of it in drag), but the right
+comparison is the net force on a sliding block, gravity less dynamic friction,
+`m* g |sin α − μ_d(w) cos α|` = {margin:.4f}, with the block's water `w` of the rain at that
+step: the drag is {drag_margin:.0f} % of it. {drag_verdict}
 
-## What reproduces and what does not
+## What holds and what does not
 
-* **Reproduces:** first triggers between 80 and 180 steps for a subset of blocks;
-  fractures, detachments and patchy failure of the rough surface; mean-velocity curves whose
-  final acceleration grows as viscosity falls (maximum mean speed {vmax[0]}, {vmax[1]},
-  {vmax[2]} for μ = 0.05, 0.01, 0); power-law-like inter-event-time distributions for every
-  viscosity (R-square above 0.98); a Fukuzono forecast of the failure time from the
-  accelerating phase within about ten per cent of the observed velocity peak.
-* **Does not reproduce:** the trend of the inter-event exponent with viscosity (paper:
-  −2.508, −1.485, −1.183 for μ = 0.05, 0.01, 0; ours: {b[0]}, {b[1]}, {b[2]}, no monotone
-  trend). Nor the Gauss → log-normal → power-law change of the kinetic-energy increments:
-  here the increments have much the same heavy-tailed, roughly log-normal shape at every
-  viscosity (no Gaussian fits at μ = 0.05), and the coefficients are not comparable with the
-  paper's because the energy scales differ. Voight's law with a free exponent does not give a
-  stable forecast on this run.
-* **Why, as far as we can tell:** in this preset the viscous force is small beside friction.
-  At μ = 0.05 and the highest mean speed, `μ v` is about {drag:.3f}, against a dynamic
-  friction force of about {friction:.1f} per block ({ratio:.0f} times larger). The drag
-  lowers the peak speed by {drop:.0f} % over 150 time units but does not change the
-  character of the events. The paper's trend needs a regime where drag competes with the
-  friction margin, and its parameters for that regime are not given. With the viscosity
-  twenty times larger (table above) the drag does change the motion, but the inter-event
-  exponent still does not follow the paper's trend. Its inter-event statistics seem to depend
-  on parameters the paper does not report (zone size, friction spread, bond strength).
+{verdicts}
+
+Every statement above is made by `mdslide reproduce` from the numbers of this run: with
+other seeds or windows it changes with them.
 """

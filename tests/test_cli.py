@@ -103,3 +103,47 @@ def test_sweep_command(tmp_path, capsys):
 def test_sweep_rejects_unknown_parameter(tmp_path, capsys):
     assert cli.main(["sweep", "--param", "viscosty", "0.1", "--out", str(tmp_path)]) == 2
     assert "viscosty" in capsys.readouterr().err
+
+
+def test_sweep_over_dt_reports_each_members_trigger_step(tmp_path, capsys):
+    # trigger times are model times: the 0.005 member takes twice the steps of the 0.01 one
+    from landlab_mdslide.md import PAPER, BlockModel
+
+    dts, seed = (0.01, 0.005), 1
+    expected = []
+    for dt in dts:
+        model = BlockModel.lattice(12, 5, PAPER.replace(dt=dt), seed=seed)
+        model.run(400, record_every=50)
+        expected.append(int(np.rint(np.nanmin(model.trigger_time) / dt)))
+    assert expected[1] == 2 * expected[0] and expected[1] < 400  # both trigger in the run
+    argv = ["sweep", "--param", "dt", *map(str, dts), "--seeds", str(seed), "--nx", "12"]
+    argv += ["--ny", "5", "--steps", "400", "--out", str(tmp_path)]
+    assert cli.main(argv) == 0
+    out = capsys.readouterr().out
+    for dt, steps in zip(dts, expected, strict=True):
+        assert f"dt = {dt:g}, seed {seed}: first trigger {steps} steps," in out
+
+
+def test_sweep_over_the_bond_rule_takes_words(tmp_path, capsys):
+    from landlab_mdslide.cli import main
+
+    argv = [
+        "sweep",
+        "--param",
+        "bond_rule",
+        "rest",
+        "cutoff",
+        "--seeds",
+        "0",
+        "--steps",
+        "300",
+        "--nx",
+        "10",
+        "--ny",
+        "4",
+        "--out",
+        str(tmp_path),
+    ]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "bond_rule = rest" in out and "bond_rule = cutoff" in out

@@ -101,3 +101,15 @@ def test_component_with_a_client_equals_without(cluster):
     for name in grid_a.at_node:
         assert np.array_equal(grid_a.at_node[name], grid_b.at_node[name], equal_nan=True), name
     assert a.exported_volume == b.exported_volume
+
+
+@pytest.mark.slow
+def test_the_reports_member_function_on_the_cluster_equals_serial(cluster):
+    """The reproduction report's members (scalar series only) are Dask tasks too."""
+    from landlab_mdslide.reproduction import paper_member
+
+    kwargs = dict(nx=20, ny=8, n_steps=200, member=paper_member)
+    serial = run_ensemble(PAPER, [0, 1], **kwargs)
+    assert serial.sizes["lag"] > 200 and "x" not in serial  # no per-block positions kept
+    with distributed.Client(cluster) as client:
+        _same_bits(run_ensemble(PAPER, [0, 1], **kwargs, client=client), serial)

@@ -30,6 +30,9 @@ INVALID = [
     ("dt", math.nan),
     ("g", math.inf),
     ("stiffness", "stiff"),
+    ("bond_rule", "literal"),
+    ("bond_rule", 1.0),
+    ("bond_rule", None),
 ]
 
 
@@ -54,7 +57,7 @@ def test_defaults_are_the_paper_preset_and_frozen():
         PAPER.dt = 0.1
 
 
-def test_replace_validates_and_attrs_are_flat_floats():
+def test_replace_validates_and_attrs_are_flat_floats_and_names():
     assert PAPER.replace(viscosity=0.05).viscosity == 0.05
     with pytest.raises(ValueError, match="viscosity"):
         PAPER.replace(viscosity=-1)
@@ -81,8 +84,21 @@ def test_replace_validates_and_attrs_are_flat_floats():
         "cutoff",
         "viscosity",
         "v_threshold",
+        "bond_rule",
     }
+    assert attrs.pop("bond_rule") == "rest"
     assert all(isinstance(v, float) for v in attrs.values())
+
+
+def test_from_attrs_round_trips_and_defaults_missing_fields():
+    p = PAPER.replace(viscosity=0.05, bond_rule="cutoff")
+    assert Parameters.from_attrs(p.to_attrs()) == p
+    attrs = p.to_attrs()
+    del attrs["bond_rule"]  # written before the field existed
+    assert Parameters.from_attrs(attrs) == PAPER.replace(viscosity=0.05)
+    del attrs["dt"]  # a field every file has
+    with pytest.raises(ValueError, match=r"Parameters\.dt\b"):
+        Parameters.from_attrs(attrs)
 
 
 def test_water_ref_reproduces_the_paper_clock():

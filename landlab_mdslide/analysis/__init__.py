@@ -11,25 +11,34 @@ from .distributions import (
 )
 from .forecast import Forecast, inverse_velocity_forecast, voight_inverse_velocity
 from .kinematics import (
+    KE_INCREMENT_DEFINITIONS,
     kinetic_energy_increments,
     layer_displacement,
     mean_kinetic_energy,
     mean_moving_speed,
 )
+from .powerlaw import PowerLawFit, fit_power_law, sample_power_law
 from .triggering import (
     analytic_trigger_time,
+    centre_of_mass_shift,
     centre_of_mass_start_time,
     inter_event_times,
+    onset_mask,
     onset_steps,
 )
 
 __all__ = [
+    "KE_INCREMENT_DEFINITIONS",
+    "centre_of_mass_shift",
+    "onset_mask",
     "DistributionFit",
     "Forecast",
+    "PowerLawFit",
     "analytic_trigger_time",
     "centre_of_mass_start_time",
     "exponential",
     "fit_distribution",
+    "fit_power_law",
     "gaussian",
     "goodness_of_fit",
     "histogram",
@@ -41,5 +50,6 @@ __all__ = [
     "mean_moving_speed",
     "onset_steps",
     "power_law",
+    "sample_power_law",
     "voight_inverse_velocity",
 ]

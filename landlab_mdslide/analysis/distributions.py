@@ -3,18 +3,45 @@
 The paper fits its histograms with MATLAB's curve-fitting tool and reports SSE, R-square,
 adjusted R-square and RMSE. Those estimators are reproduced exactly by
 :func:`goodness_of_fit`; :func:`fit_distribution` builds the histogram and fits it by
-nonlinear least squares (:func:`scipy.optimize.curve_fit`), as that tool does.
+nonlinear least squares (:func:`scipy.optimize.curve_fit`), as that tool does. For a
+power-law exponent itself, prefer the maximum-likelihood estimate of
+:func:`~landlab_mdslide.analysis.powerlaw.fit_power_law`.
 
 Histogram choice (the paper does not state its own):
 
-* ``gaussian`` and ``lognormal``: equal-width bins, counts per bin. ``lognormal`` is the
-  paper's reading: a Gaussian fitted to the histogram of ``log(samples)``.
-* ``exponential``: equal-width bins, counts per unit width; empty bins are dropped.
-* ``power_law``: logarithmically spaced bins, counts per unit width (``counts / width``), so
-  that a heavy tail is resolved; empty bins are dropped.
+* Whole-number samples (inter-event times in model steps, counts) get **unit-width bins**,
+  one per integer value, for every kind: the height is the count at that value, i.e. the
+  density per unit width, and the bin centres are the integers. Logarithmic bins narrower
+  than one step hold one integer each (or none), and dividing their counts by their width
+  multiplies a discrete law by up to ``x^-1``: 6000 samples of the discrete power laws
+  ``k^-1.2``, ``k^-1.5``, ``k^-2`` and ``k^-2.5`` (drawn by ``sample_power_law``, seed 0)
+  come back with exponents -1.67, -3.04, -3.41 and -3.51 and R-square above 0.999; their
+  unit bins give -1.22, -1.50, -2.02 and -2.47. Unit bins are also what the paper's tables
+  imply: Table 2's ``SSE / RMSE^2 + 2`` is 12, 17 and 21 bins, the number of distinct
+  inter-event times of a run, not a logarithmic bin count.
+* Other (continuous) samples:
 
-``bins`` is the number of bins (default: ``numpy``'s ``"auto"`` rule for equal-width bins,
-``max(8, sqrt(n))`` for logarithmic ones).
+  * ``gaussian`` and ``lognormal``: equal-width bins, counts per bin. ``lognormal`` is the
+    paper's reading: a Gaussian fitted to the histogram of ``log(samples)``.
+  * ``exponential``: equal-width bins, counts per unit width; empty bins are dropped.
+  * ``power_law``: logarithmically spaced bins, counts per unit width
+    (``counts / width``), so that a heavy tail is resolved; empty bins are dropped.
+
+  ``bins`` is the number of bins (default: ``numpy``'s ``"auto"`` rule for equal-width
+  bins, ``max(8, sqrt(n))`` for logarithmic ones).
+
+With unit bins, ``gaussian`` keeps the empty integers between the smallest and the largest
+sample (as its equal-width bins keep empty bins), ``exponential`` and ``power_law`` drop
+them (the log-log fit needs positive heights), and ``lognormal`` places bin ``k`` at
+``log(k)`` with its count divided by the bin's width in ``log x``,
+``log(k + 1/2) - log(k - 1/2)`` (the density of ``log x``, whose Gaussian is the
+log-normal law; counts per integer there would tilt it by ``1/k``).
+
+``discrete`` chooses: ``None`` (default) uses unit bins when every usable sample is a whole
+number and ``bins`` is not given (a bin count asks for the continuous bins), and when the
+``gaussian`` / ``lognormal`` range spans at most :data:`MAX_UNIT_BINS` integers; ``True``
+forces unit bins (whole numbers required, ``bins`` must be ``None``); ``False`` forces the
+continuous bins, which is how this module binned all data before.
 """
 
 from __future__ import annotations
@@ -25,6 +52,8 @@ import numpy as np
 from scipy.optimize import curve_fit
 
 KINDS = ("gaussian", "lognormal", "exponential", "power_law")
+#: Most integer values a ``gaussian`` / ``lognormal`` unit-bin histogram may span.
+MAX_UNIT_BINS = 1_000_000
 
 
 def gaussian(x, a1, b1, c1):
@@ -108,12 +137,15 @@ def goodness_of_fit(y, y_fit, n_params):
 class DistributionFit:
     """A fitted histogram: ``x`` bin centres, ``y`` heights, ``y_fit`` the fitted curve.
 
+    ``discrete`` says whether the histogram had unit-width bins (whole-number samples, see
+    the module docstring).
+
     Examples
     --------
     >>> import numpy as np
     >>> fit = fit_distribution(np.random.default_rng(1).exponential(2.0, 5000), "exponential")
-    >>> fit.kind, sorted(fit.coefficients), sorted(fit.goodness)
-    ('exponential', ['a', 'b'], ['adj_r2', 'r2', 'rmse', 'sse'])
+    >>> fit.kind, sorted(fit.coefficients), sorted(fit.goodness), fit.discrete
+    ('exponential', ['a', 'b'], ['adj_r2', 'r2', 'rmse', 'sse'], False)
     >>> bool(np.allclose(fit.curve(fit.x), fit.y_fit))
     True
     """
@@ -124,14 +156,39 @@ class DistributionFit:
     x: np.ndarray
     y: np.ndarray
     y_fit: np.ndarray
+    discrete: bool = False
 
     def curve(self, x):
         """Evaluate the fitted curve at ``x`` (for ``lognormal``: ``x`` is ``log`` of the data)."""
         return _MODELS[self.kind](np.asarray(x, dtype=float), *self.coefficients.values())
 
 
-def histogram(samples, kind, bins=None):
+def histogram(samples, kind, bins=None, *, discrete=None):
     """Bin centres and heights of the histogram that :func:`fit_distribution` fits.
+
+    Parameters
+    ----------
+    samples : array_like
+        Data; ``lognormal``, ``exponential`` and ``power_law`` use the positive values only.
+    kind : {"gaussian", "lognormal", "exponential", "power_law"}
+    bins : int, optional
+        Number of continuous bins (see the module docstring for the defaults).
+    discrete : bool, optional
+        Unit-width bins, one per integer value (``True``), the continuous bins (``False``),
+        or unit bins exactly when all usable samples are whole numbers and ``bins`` is
+        ``None`` (``None``, the default). Continuous bins of whole-number data bias a
+        power law by about ``x^-1`` (module docstring).
+
+    Returns
+    -------
+    x, y : numpy.ndarray
+        Bin centres (for ``lognormal``: in ``log`` of the data) and heights.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind``, fewer than 10 usable samples, or ``discrete=True`` with
+        ``bins`` given or samples that are not whole numbers.
 
     Examples
     --------
@@ -139,25 +196,17 @@ def histogram(samples, kind, bins=None):
     >>> x, y = histogram(np.arange(100.0), "gaussian", bins=4)
     >>> x.tolist(), y.tolist()
     ([12.375, 37.125, 61.875, 86.625], [25.0, 25.0, 25.0, 25.0])
+
+    Whole numbers: one bin per integer, the count at each value (empty ones dropped here)
+
+    >>> x, y = histogram([1, 1, 1, 1, 2, 2, 3, 5, 5, 8], "power_law")
+    >>> x.tolist(), y.tolist()
+    ([1.0, 2.0, 3.0, 5.0, 8.0], [4.0, 2.0, 1.0, 2.0, 1.0])
     """
-    data = _prepare(samples, kind)
-    if kind in ("gaussian", "lognormal"):
-        counts, edges = np.histogram(data, bins="auto" if bins is None else bins)
-        return 0.5 * (edges[1:] + edges[:-1]), counts.astype(float)
-    if kind == "exponential":
-        counts, edges = np.histogram(data, bins="auto" if bins is None else bins)
-        keep = counts > 0
-        return (0.5 * (edges[1:] + edges[:-1]))[keep], (counts / np.diff(edges))[keep]
-    n_bins = int(bins or max(8, np.sqrt(data.size)))
-    edges = np.geomspace(data.min(), data.max() * (1 + 1e-12), n_bins + 1)
-    counts, edges = np.histogram(data, bins=edges)
-    centres = np.sqrt(edges[1:] * edges[:-1])
-    height = counts / np.diff(edges)
-    keep = counts > 0
-    return centres[keep], height[keep]
+    return _histogram(samples, kind, bins, discrete)[:2]
 
 
-def fit_distribution(samples, kind, bins=None):
+def fit_distribution(samples, kind, bins=None, *, discrete=None):
     """Histogram ``samples`` and fit the paper's law ``kind`` to it.
 
     Parameters
@@ -166,7 +215,10 @@ def fit_distribution(samples, kind, bins=None):
         Data; ``lognormal``, ``exponential`` and ``power_law`` use the positive values only.
     kind : {"gaussian", "lognormal", "exponential", "power_law"}
     bins : int, optional
-        Number of bins (see the module docstring for the defaults).
+        Number of continuous bins (see the module docstring for the defaults).
+    discrete : bool, optional
+        Unit-width bins for whole-number samples; see :func:`histogram` (default: when
+        all usable samples are whole numbers and ``bins`` is ``None``).
 
     Returns
     -------
@@ -174,16 +226,30 @@ def fit_distribution(samples, kind, bins=None):
         Coefficients by the paper's names (``a1, b1, c1`` or ``a, b``) and
         :func:`goodness_of_fit` of the fit to the histogram.
 
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind``, too few samples or non-empty bins (see also
+        :func:`histogram`).
+
     Examples
     --------
     >>> import numpy as np
     >>> fit = fit_distribution(np.random.default_rng(0).normal(25.0, 1.4, 20000), "gaussian")
     >>> round(fit.coefficients["b1"], 1), round(fit.coefficients["c1"] / 2, 1)  # mean, var
     (25.0, 2.0)
+
+    Whole-number samples of a discrete power law ``p(k) ~ k^-1.5`` (unit bins):
+
+    >>> from landlab_mdslide.analysis.powerlaw import sample_power_law
+    >>> k = sample_power_law(1.5, 6000, discrete=True, seed=1)
+    >>> fit = fit_distribution(k, "power_law")
+    >>> fit.discrete, round(fit.coefficients["b"], 1)
+    (True, -1.5)
     """
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
-    x, y = histogram(samples, kind, bins)
+    x, y, unit = _histogram(samples, kind, bins, discrete)
     if x.size < len(_NAMES[kind]) + 2:
         raise ValueError(f"too few non-empty bins ({x.size}) to fit a {kind} law")
     p0 = _initial_guess(kind, x, y)
@@ -200,7 +266,62 @@ def fit_distribution(samples, kind, bins=None):
         x,
         y,
         y_fit,
+        unit,
     )
+
+
+def _histogram(samples, kind, bins, discrete):
+    """Centres, heights and whether the bins are unit-width (see :func:`histogram`)."""
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+    data = _prepare(samples, kind)
+    if _unit_bins_wanted(data, kind, bins, discrete):
+        return (*_unit_bins(data, kind), True)
+    if kind == "lognormal":
+        data = np.log(data)
+    if kind in ("gaussian", "lognormal"):
+        counts, edges = np.histogram(data, bins="auto" if bins is None else bins)
+        return 0.5 * (edges[1:] + edges[:-1]), counts.astype(float), False
+    if kind == "exponential":
+        counts, edges = np.histogram(data, bins="auto" if bins is None else bins)
+        keep = counts > 0
+        return (0.5 * (edges[1:] + edges[:-1]))[keep], (counts / np.diff(edges))[keep], False
+    n_bins = int(bins or max(8, np.sqrt(data.size)))
+    edges = np.geomspace(data.min(), data.max() * (1 + 1e-12), n_bins + 1)
+    counts, edges = np.histogram(data, bins=edges)
+    centres = np.sqrt(edges[1:] * edges[:-1])
+    height = counts / np.diff(edges)
+    keep = counts > 0
+    return centres[keep], height[keep], False
+
+
+def _unit_bins_wanted(data, kind, bins, discrete):
+    whole = bool(np.all(data == np.round(data)))
+    spans_few = kind not in ("gaussian", "lognormal") or np.ptp(data) < MAX_UNIT_BINS
+    if discrete is None:
+        return bins is None and whole and spans_few
+    if not discrete:
+        return False
+    if bins is not None:
+        raise ValueError("discrete=True bins by integer value: leave bins=None")
+    if not whole:
+        raise ValueError("discrete=True needs whole-number samples")
+    if not spans_few:
+        raise ValueError(f"a {kind} unit-bin histogram may span at most {MAX_UNIT_BINS} values")
+    return True
+
+
+def _unit_bins(data, kind):
+    """One bin per integer value: centres and heights (module docstring)."""
+    if kind in ("exponential", "power_law"):  # the non-empty bins only
+        values, counts = np.unique(data, return_counts=True)
+        return values, counts.astype(float)
+    low = data.min()
+    counts = np.bincount((data - low).astype(np.int64)).astype(float)
+    k = low + np.arange(counts.size, dtype=float)
+    if kind == "gaussian":
+        return k, counts
+    return np.log(k), counts / (np.log(k + 0.5) - np.log(k - 0.5))  # density of log x
 
 
 def _prepare(samples, kind):
@@ -208,8 +329,6 @@ def _prepare(samples, kind):
     data = data[np.isfinite(data)]
     if kind != "gaussian":
         data = data[data > 0]
-    if kind == "lognormal":
-        data = np.log(data)
     if data.size < 10:
         raise ValueError(f"need at least 10 usable samples for a {kind} fit, got {data.size}")
     return data

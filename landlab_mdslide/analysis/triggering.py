@@ -106,12 +106,79 @@ def _trigger_time_one(mass, cohesion, mu_s, mu_slow, p):
     return brentq(excess, t_lo, t_hi, xtol=1e-14, rtol=1e-14, maxiter=500)
 
 
+def centre_of_mass_shift(ds, water_rate=None, water_step=None):
+    """Downslope shift of the centre of mass, ``sum m*_i (x_i - x0_i) / sum m*_i``, per record.
+
+    One definition with the ``com_shift`` that :meth:`BlockModel.run` records (see
+    ``md/dataset.py``): the weights are the wet masses ``m*_i(t) = m_i + w_i(t)`` at each
+    record, because the material that moves carries its water (paper eq. 1). Dry masses
+    alone, or the water of the end of the run at every record, would be a different centre
+    of mass from the one the model records.
+
+    Uses ``com_shift`` when the record has it. Otherwise computes it from ``x``, ``x0``,
+    ``mass`` and ``water``:
+
+    * ``water`` with a ``time`` dimension is ``w_i(t)`` itself;
+    * ``water`` per block (what :meth:`BlockModel.run` records: the water at the end of the
+      run) is taken back at the constant rate of a run, ``w_i(t) = water_i - water_rate_i
+      (water_step - step(t))`` (this needs the record's ``step`` unless the rate is 0);
+    * no ``water``: the dry masses (``m* = m``).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A record.
+    water_rate : float or array_like, optional
+        Water absorbed per step by each block (default the record's ``water_per_step``
+        attribute, else 0). Give it when the blocks rained at their own rates.
+    water_step : int, optional
+        Step at which ``water`` was taken (default the last record's ``step``, which is the
+        end of the run when ``record_every`` divides ``n_steps``).
+
+    Returns
+    -------
+    ndarray of float
+        One value per record (length units).
+
+    Examples
+    --------
+    >>> import numpy as np, xarray as xr
+    >>> ds = xr.Dataset({"x": (("time", "block"), [[0.0, 1.0], [0.0, 2.0]]),
+    ...                  "x0": ("block", [0.0, 1.0]), "mass": ("block", [1.0, 1.0]),
+    ...                  "water": ("block", [0.5, 1.0])},
+    ...                 coords={"step": ("time", [1, 2])}, attrs={"water_per_step": 0.5})
+    >>> centre_of_mass_shift(ds).tolist()  # m* = (1, 1.5) at step 1, (1.5, 2) at step 2
+    [0.0, 0.5714285714285714]
+    """
+    if "com_shift" in ds:
+        return np.asarray(ds.com_shift.values, dtype=np.float64)
+    shift = ds.x.values - ds.x0.values  # (time, block)
+    mass = np.asarray(ds.mass.values, dtype=np.float64)
+    if "water" not in ds:
+        weight = np.broadcast_to(mass, shift.shape)
+    elif "time" in ds.water.dims:
+        weight = mass + ds.water.transpose("time", "block").values
+    else:
+        rate = ds.attrs.get("water_per_step", 0.0) if water_rate is None else water_rate
+        rate = np.broadcast_to(np.asarray(rate, dtype=np.float64), mass.shape)
+        if not rate.any():  # no rain: the water is the same at every record
+            weight = np.broadcast_to(mass + ds.water.values, shift.shape)
+        elif "step" not in ds.coords:
+            raise ValueError("taking the water back to each record needs the record's step")
+        else:
+            steps = ds.step.values
+            end = steps[-1] if water_step is None else water_step
+            weight = mass + ds.water.values - np.outer(end - steps, rate)
+    return np.sum(weight * shift, axis=1) / weight.sum(axis=1)
+
+
 def centre_of_mass_start_time(ds, epsilon):
     """Return the paper's landslide start time ``T*``: when the centre of mass moved > epsilon.
 
     Paper eq. int5, ``sum m*_i (x_i(T*) - x_i(0)) / sum m*_i > epsilon`` (the paper divides by
-    ``sum m_i``; the centre of mass needs the same weights above and below). Uses the record's
-    ``com_shift`` when present, else computes it from ``x``, ``x0`` and ``mass`` (+ ``water``).
+    ``sum m_i``; the centre of mass needs the same weights above and below), with the wet
+    masses ``m*_i(t)`` of each record: :func:`centre_of_mass_shift`, which is the record's
+    ``com_shift`` when present and the same quantity computed from the positions otherwise.
     Returns NaN if the centre of mass never moves that far.
 
     Examples
@@ -124,17 +191,59 @@ def centre_of_mass_start_time(ds, epsilon):
     """
     if not epsilon >= 0:
         raise ValueError(f"epsilon must be >= 0, got {epsilon!r}")
-    if "com_shift" in ds:
-        shift = ds.com_shift.values
-    else:
-        weight = ds.mass.values + (ds.water.values if "water" in ds else 0.0)
-        shift = (ds.x.values - ds.x0.values) @ weight / weight.sum()
-    above = np.flatnonzero(shift > epsilon)
+    above = np.flatnonzero(centre_of_mass_shift(ds) > epsilon)
     return float(ds.time.values[above[0]]) if above.size else math.nan
 
 
-def onset_steps(ds):
+def onset_mask(ds, retriggers=True):
+    """Return, per record, whether some block started to move since the previous record.
+
+    ``retriggers=True`` (the default): any start counts, a block that stuck and starts again
+    as well as a first motion (``n_started > 0``). This is the paper's "steps for which the
+    blocks start to move": every start is a local avalanche, and the lattice's blocks stick
+    and slip many times. ``retriggers=False``: only first motions (steps of ``trigger_time``),
+    so that each block makes at most one onset.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A record with ``n_started``; with ``retriggers=False``, ``trigger_time`` (model time
+        of each block's first motion), ``step`` and the time step ``dt`` (an attribute, or a
+        variable as in an ensemble member).
+    retriggers : bool
+        Whether re-triggers count.
+
+    Returns
+    -------
+    ndarray of bool
+
+    Examples
+    --------
+    >>> import numpy as np, xarray as xr
+    >>> ds = xr.Dataset({"n_started": ("time", [0, 2, 0, 1]),
+    ...                  "trigger_time": ("block", [0.02, 0.02, np.nan])},
+    ...                 coords={"step": ("time", [1, 2, 3, 4])}, attrs={"dt": 0.01})
+    >>> onset_mask(ds).tolist(), onset_mask(ds, retriggers=False).tolist()
+    ([False, True, False, True], [False, True, False, False])
+    """
+    if retriggers:
+        return np.asarray(ds.n_started.values) > 0
+    if "dt" in ds.variables:
+        dt = float(ds["dt"])
+    elif "dt" in ds.attrs:
+        dt = float(ds.attrs["dt"])
+    else:
+        raise ValueError("retriggers=False needs the record's time step dt")
+    first = ds.trigger_time.values
+    first = np.rint(first[np.isfinite(first)] / dt).astype(np.int64)
+    return np.isin(ds.step.values, first)
+
+
+def onset_steps(ds, retriggers=True):
     """Return the steps at which at least one block started to move (needs ``record_every=1``).
+
+    ``retriggers`` chooses whether a block that stuck and starts again makes an onset (the
+    default) or only first motions do; see :func:`onset_mask`.
 
     Examples
     --------
@@ -147,11 +256,15 @@ def onset_steps(ds):
     steps = ds.step.values
     if steps.size > 1 and not (np.diff(steps) == 1).all():
         raise ValueError("onsets need a record of every step (run with record_every=1)")
-    return steps[ds.n_started.values > 0]
+    return steps[onset_mask(ds, retriggers=retriggers)]
 
 
-def inter_event_times(ds):
+def inter_event_times(ds, retriggers=True):
     """Return the steps between successive onsets of motion (the paper's Table 2 samples).
+
+    Onsets as :func:`onset_steps`: by default every start counts, re-triggers of blocks that
+    stuck included (the paper's "steps for which the blocks start to move");
+    ``retriggers=False`` counts first motions only.
 
     Examples
     --------
@@ -161,4 +274,4 @@ def inter_event_times(ds):
     >>> inter_event_times(ds).tolist()
     [3, 1]
     """
-    return np.diff(onset_steps(ds))
+    return np.diff(onset_steps(ds, retriggers=retriggers))

@@ -9,7 +9,9 @@ Layout of the small bookkeeping arrays (all int64 unless noted):
 ``counters``  ``[n_moving, n_started, n_stopped, n_broken]`` (started/stopped since last record)
 ``nlist``     ``[n_pairs, rebuild_requested]``
 ``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, v_threshold, break_force,
-              min_distance, skin, contact_attraction, contact_damping]``
+              min_distance, skin, contact_attraction, contact_damping, bond_rule]``
+              (``bond_rule``: the index of ``Parameters.bond_rule`` in
+              :data:`~landlab_mdslide.md.parameters.BOND_RULES`, 0 ``rest``, 1 ``cutoff``)
 ``blocks``    float64, shape (10, n): per block ``mass`` (dry), ``water_base`` (water at step
               ``water_step_base``), ``water_rate`` (per step), ``water_ref`` (wetting scale),
               ``area`` (multiplies the surface's cohesion), ``drag`` (viscous coefficient),
@@ -52,8 +54,9 @@ OK, PAIR_OVERFLOW, TOO_CLOSE, NOT_FINITE, STEP_TOO_LONG, AT_EDGE = 0, 1, 2, 3, 4
     SKIN,
     CONTACT_ATTRACTION,
     CONTACT_DAMPING,
-) = range(11)
-N_FPARAMS = 11
+    BOND_RULE,
+) = range(12)
+N_FPARAMS = 12
 # rows of the per-block property array
 (
     MASS,
@@ -348,8 +351,10 @@ def pair_forces(
     """Pair forces of all blocks into ``fx, fy`` (Newton's third law, each pair once).
 
     Intact bonds use their own rest length (the initial distance of the pair, so the initial
-    state is force-free) and break when stretched past ``rest * cutoff / spacing`` or, when
-    ``break_force`` is finite, when their tension exceeds it; a broken bond is an ordinary
+    state is force-free) and break when stretched past ``rest * cutoff / spacing`` (bond rule
+    ``rest``) or past ``cutoff`` (rule ``cutoff``, the paper's single interaction range for
+    every pair) or, when ``break_force`` is finite, when their tension exceeds it (see
+    ``Parameters.bond_rule``; the cutoff is inclusive either way); a broken bond is an ordinary
     pair from that step on. Other pairs interact at rest length ``spacing`` within the
     inclusive ``cutoff`` (or, when ``contact_attraction`` is 0, only while closer than
     ``spacing``: repulsive contacts). A pair's stiffness and break force are scaled by the
@@ -363,6 +368,7 @@ def pair_forces(
     spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
     stretch_max = r_cut / spacing
+    cutoff_rule = fparams[BOND_RULE] != 0.0
     break_force, r_min = fparams[BREAK_FORCE], fparams[MIN_DISTANCE]
     r_contact = r_cut if fparams[CONTACT_ATTRACTION] != 0.0 else spacing
     broken = 0
@@ -379,7 +385,8 @@ def pair_forces(
         rest = bond_rest[m]
         scale = min(kscale[i], kscale[j])
         f = pair_force(r, rest, k * scale, b)
-        if r > rest * stretch_max or -f > break_force * scale:
+        r_break = r_cut if cutoff_rule else rest * stretch_max
+        if r > r_break or -f > break_force * scale:
             bond_alive[m] = 0
             broken += 1
             # from now on an ordinary contact, which the neighbour list only learns at its

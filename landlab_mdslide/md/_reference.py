@@ -48,3 +48,15 @@ def pair_forces(x, y, bonds, params):
             fx[j] -= f * dx / r
             fy[j] -= f * dy / r
     return fx, fy
+
+
+def bond_breaks(r, rest, params):
+    """Whether an intact bond of rest length ``rest`` breaks at distance ``r`` (geometry only).
+
+    ``Parameters.bond_rule``: ``"rest"`` breaks past ``rest * cutoff / spacing``, ``"cutoff"``
+    (the paper's single interaction range) past ``cutoff``; the cutoff is inclusive.
+    """
+    r_cut = params.cutoff * (1.0 + CUTOFF_TOLERANCE)
+    if params.bond_rule == "cutoff":
+        return np.asarray(r) > r_cut
+    return np.asarray(r) > np.asarray(rest) * (r_cut / params.spacing)

@@ -11,7 +11,7 @@ from tqdm.auto import tqdm
 
 from . import _kernels as K
 from .dataset import PAPER_UNITS, build_dataset
-from .parameters import CUTOFF_TOLERANCE, Parameters
+from .parameters import BOND_RULES, CUTOFF_TOLERANCE, Parameters
 from .surface import Surface
 
 #: Blocks closer than this fraction of the spacing mean the integration blew up.
@@ -28,7 +28,9 @@ class BlockModel:
     cohesion and gravity per zone. Pairs within the cutoff at construction become *bonds*
     whose rest length is their initial distance, so the initial state is force-free (the
     paper: "the system is prepared in equilibrium"); contacts made later use rest length
-    ``params.spacing``. See ``docs/model.md`` for every equation.
+    ``params.spacing``. A bond breaks past ``rest * cutoff / spacing`` or, with
+    ``params.bond_rule = "cutoff"`` (the paper's literal single interaction range), past
+    ``cutoff``. See ``docs/model.md`` for every equation.
 
     Parameters
     ----------
@@ -58,8 +60,8 @@ class BlockModel:
     drag : array_like of float, optional
         Per-block viscous coefficient (default ``params.viscosity``).
     break_force : float
-        Tension (force) above which a bond breaks, beside the geometric cutoff; default
-        ``inf``, the paper's rule (cutoff only).
+        Tension (force) above which a bond breaks, beside the geometric rule of
+        ``params.bond_rule``; default ``inf``, the paper's rule (geometric only).
     contact_attraction : bool
         Whether unbonded pairs attract within the cutoff (the paper's law, default) or only
         repel while closer than ``spacing`` (granular contacts, used by the grid component).
@@ -194,6 +196,7 @@ class BlockModel:
             float(bool(contact_attraction)),
             float(contact_damping),
         )
+        self._fparams[K.BOND_RULE] = BOND_RULES.index(params.bond_rule)
         self._clock = np.zeros(3, dtype=np.int64)
         self.moving_flags = (np.hypot(self.vx, self.vy) > 0).astype(np.uint8)
         self._trigger_step = np.where(self.moving_flags, 0, -1).astype(np.int64)
@@ -396,6 +399,8 @@ class BlockModel:
     def state(self) -> xr.Dataset:
         """Return the whole model state as a Dataset; :meth:`from_state` continues it exactly.
 
+        The Dataset holds copies: a snapshot that later steps leave alone.
+
         Examples
         --------
         >>> a = BlockModel.lattice(8, 4, Parameters(), seed=3)
@@ -405,15 +410,15 @@ class BlockModel:
         True
         """
         data = {
-            name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name))
+            name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name).copy())
             for name in self._STATE_ARRAYS
         }
         for k, name in enumerate(
             ("bond_i", "bond_j", "bond_rest", "bond_alive", "bond_ptr", "bond_adj", "bond_adj_id")
         ):
-            data[name] = (f"{name}_dim", self._bonds[k])
-        data["pair_i"] = ("pair", self._pairs[0])
-        data["pair_j"] = ("pair", self._pairs[1])
+            data[name] = (f"{name}_dim", self._bonds[k].copy())
+        data["pair_i"] = ("pair", self._pairs[0].copy())
+        data["pair_j"] = ("pair", self._pairs[1].copy())
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
         attrs = {
             **self.params.to_attrs(),
@@ -430,10 +435,12 @@ class BlockModel:
 
     @classmethod
     def from_state(cls, state: xr.Dataset) -> BlockModel:
-        """Rebuild a model saved with :meth:`state` (e.g. after a netCDF round trip)."""
-        names = Parameters.__dataclass_fields__
+        """Rebuild a model saved with :meth:`state` (e.g. after a netCDF round trip).
+
+        The model owns copies of the arrays: running it leaves ``state`` alone.
+        """
         self = cls.__new__(cls)
-        self.params = Parameters(**{k: float(state.attrs[k]) for k in names})
+        self.params = Parameters.from_attrs(state.attrs)
         self.seed = int(state.attrs["seed"])
         self.quiescent_skip = bool(state.attrs["quiescent_skip"])
         self.surface = Surface(
@@ -450,9 +457,14 @@ class BlockModel:
         )
         self.edge_reached = False
         for name in cls._STATE_ARRAYS:
-            setattr(self, name, np.ascontiguousarray(state[name.lstrip("_")].values))
+            setattr(self, name, np.array(state[name.lstrip("_")].values, order="C"))
+        if self._fparams.size < K.N_FPARAMS:  # saved before the bond rule had its slot
+            self._fparams = np.concatenate(
+                [self._fparams, np.zeros(K.N_FPARAMS - self._fparams.size)]
+            )
+            self._fparams[K.BOND_RULE] = BOND_RULES.index(self.params.bond_rule)
         self._bonds = tuple(
-            np.ascontiguousarray(state[name].values)
+            np.array(state[name].values, order="C")
             for name in (
                 "bond_i",
                 "bond_j",
@@ -464,8 +476,8 @@ class BlockModel:
             )
         )
         self._pairs = (
-            np.ascontiguousarray(state["pair_i"].values),
-            np.ascontiguousarray(state["pair_j"].values),
+            np.array(state["pair_i"].values, order="C"),
+            np.array(state["pair_j"].values, order="C"),
         )
         n = self.x.size
         self._vhx, self._vhy = np.zeros(n), np.zeros(n)

@@ -10,6 +10,15 @@ from dataclasses import dataclass, fields
 #: exactly ``sqrt(2) * spacing`` counts as inside a ``sqrt(2) * spacing`` cutoff.
 CUTOFF_TOLERANCE = 1e-9
 
+#: The bond-breaking rules of :attr:`Parameters.bond_rule`, in the order of their kernel code.
+BOND_RULES = ("rest", "cutoff")
+
+#: Fields that hold one of a set of names instead of a real number.
+_CHOICES = {"bond_rule": BOND_RULES}
+
+#: Fields added after files were first written: :meth:`Parameters.from_attrs` defaults them.
+_ADDED_LATER = ("bond_rule",)
+
 
 @dataclass(frozen=True)
 class Parameters:
@@ -57,12 +66,20 @@ class Parameters:
     exponent : float
         Exponent ``b`` of the pair law (``b = 1`` is the paper's 2-1 law).
     cutoff : float
-        Interaction range ``r_c`` (length), inclusive, ``>= spacing``; a bond stretched past it
-        (scaled by its rest length) breaks. Default ``sqrt(2)``: the 8 lattice neighbours.
+        Interaction range ``r_c`` (length), inclusive, ``>= spacing``. Default ``sqrt(2)``: the
+        8 lattice neighbours. ``bond_rule`` says how it breaks bonds.
     viscosity : float
         Viscous drag coefficient ``mu`` (force / velocity): the paper's 0.05, 0.01 or 0.
     v_threshold : float
         Speed ``v_d`` below which a block may stick again (length / time).
+    bond_rule : {"rest", "cutoff"}
+        When a bond (a pair within ``cutoff`` at construction, rest length its initial
+        distance) breaks. ``"rest"`` (default): when stretched past ``rest * cutoff /
+        spacing``, the same strain for every bond (41 % by default, what the cutoff allows an
+        axial pair). ``"cutoff"``: the paper's literal rule ("an interaction among those
+        particles at distance below a given threshold", Simulation Methodology): past
+        ``cutoff`` for every bond, so a lattice diagonal (rest ``sqrt(2) R = r_c``) breaks as
+        soon as it stretches at all while an axial bond still stretches 41 %.
 
     Examples
     --------
@@ -96,10 +113,18 @@ class Parameters:
     cutoff: float = math.sqrt(2.0)
     viscosity: float = 0.01
     v_threshold: float = 0.001
+    bond_rule: str = "rest"
 
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
+            if f.name in _CHOICES:
+                if not isinstance(value, str) or value not in _CHOICES[f.name]:
+                    raise ValueError(
+                        f"Parameters.{f.name} = {value!r} is invalid: must be one of "
+                        f"{', '.join(map(repr, _CHOICES[f.name]))}"
+                    )
+                continue
             if isinstance(value, bool) or not isinstance(value, int | float):
                 raise ValueError(f"Parameters.{f.name} must be a real number, got {value!r}")
             if not math.isfinite(value):
@@ -129,9 +154,35 @@ class Parameters:
         """Return a copy with ``changes`` applied (validated again)."""
         return dataclasses.replace(self, **changes)
 
-    def to_attrs(self) -> dict[str, float]:
-        """Every parameter as a flat ``dict`` for ``xarray`` / netCDF attributes."""
+    def to_attrs(self) -> dict[str, float | str]:
+        """Every parameter as a flat ``dict`` for ``xarray`` / netCDF attributes.
+
+        Floats, except the names of the choice fields (``bond_rule``).
+        """
         return dataclasses.asdict(self)
+
+    @classmethod
+    def from_attrs(cls, attrs) -> Parameters:
+        """Rebuild from :meth:`to_attrs` (e.g. read back from netCDF attributes).
+
+        ``bond_rule``, missing from files written before it existed, takes its default; any
+        other missing field raises ``ValueError``.
+
+        Examples
+        --------
+        >>> p = Parameters(viscosity=0.05, bond_rule="cutoff")
+        >>> Parameters.from_attrs(p.to_attrs()) == p
+        True
+        """
+        values = {}
+        for f in fields(cls):
+            if f.name not in attrs:
+                if f.name in _ADDED_LATER:
+                    continue
+                raise ValueError(f"Parameters.{f.name} is missing from the attributes")
+            value = attrs[f.name]
+            values[f.name] = str(value) if f.name in _CHOICES else float(value)
+        return cls(**values)
 
 
 def _check(p: Parameters) -> None:
