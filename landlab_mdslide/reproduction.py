@@ -431,14 +431,20 @@ def _report_tables(table):
     lines["windows"] = "\n".join(rows)
     rows = []
     for definition in KE_DEFINITIONS:
-        for mu in VISCOSITIES:
-            c = _case(table, mu=mu)
-            best = c["ke_best"][definition]
-            r2 = " | ".join(
-                _ci(c, f"ke_{definition}_{k}_r2", "{:.3f}") for k in an.distributions.KINDS
-            )
-            wins = ", ".join(f"{k} {n}" for k, n in best.items() if n)
-            rows.append(f"| {definition} | {mu:g} | {PAPER_KE_LAW[mu]} | {r2} | {wins or '—'} |")
+        for reading in READINGS:
+            for mu in VISCOSITIES:
+                if reading == "per_step" and mu == 0.0:
+                    continue  # the same runs as "force"
+                c = _case(table, reading=reading, mu=mu)
+                best = c["ke_best"][definition]
+                r2 = " | ".join(
+                    _ci(c, f"ke_{definition}_{k}_r2", "{:.3f}") for k in an.distributions.KINDS
+                )
+                wins = ", ".join(f"{k} {n}" for k, n in best.items() if n)
+                rows.append(
+                    f"| {definition} | {reading} | {mu:g} | {PAPER_KE_LAW[mu]} | {r2} "
+                    f"| {wins or '—'} |"
+                )
     lines["table1"] = "\n".join(rows)
     rows = []
     for definition in KE_DEFINITIONS:
@@ -754,13 +760,22 @@ def _verdicts(table):
         )
     )
     for definition in KE_DEFINITIONS:
-        best = [_case(table, mu=mu)["ke_best"][definition] for mu in VISCOSITIES]
-        top = [max(b, key=b.get) for b in best]
-        follows = all(t == PAPER_KE_LAW[mu] for t, mu in zip(top, VISCOSITIES, strict=True))
+        said = []
+        for reading in READINGS:
+            best = [
+                _case(table, reading=reading, mu=mu)["ke_best"][definition] for mu in VISCOSITIES
+            ]
+            top = ["/".join(k for k, n in b.items() if n == max(b.values())) for b in best]
+            follows = all(t == PAPER_KE_LAW[mu] for t, mu in zip(top, VISCOSITIES, strict=True))
+            said.append(
+                f"viscosity read {reading.replace('_', ' ')}: {', '.join(top)}, "
+                f"{'holds' if follows else 'does not hold'}"
+            )
         lines.append(
             f"* **Gauss → log-normal → power law of the KE increments** ({definition} "
-            f"definition): the law that fits most seeds best is {', '.join(top)} at μ = 0.05, "
-            f"0.01, 0: {'holds' if follows else 'does not hold'}."
+            "definition): the law that fits most seeds best (a/b: a tie) at μ = 0.05, 0.01, 0, "
+            "with the "
+            f"{'; with the '.join(said)}."
         )
     return "\n".join(lines)
 
@@ -910,8 +925,8 @@ like the paper's at μ = 0.05, cannot be fitted by construction); `signed`, the 
 law the paper fits, the R-square of each law (mean [95 % interval]), and how many seeds each
 law fits best.
 
-| definition | viscosity | paper's law | R² gaussian | R² lognormal | R² exponential | R² power law | best law (seeds) |
-|---|---|---|---|---|---|---|---|
+| definition | reading | viscosity | paper's law | R² gaussian | R² lognormal | R² exponential | R² power law | best law (seeds) |
+|---|---|---|---|---|---|---|---|---|
 {table1}
 
 Gaussian coefficients at μ = 0.05, paper / ours (`a1 exp(−((x − b1)/c1)²)`; our energies are
