@@ -964,7 +964,7 @@ peak).
 ## Drag against the force that drives the slide
 
 At μ = 0.05 (seed 0) and the highest mean speed in the window, the drag `μ v` is {drag:.4f} per block. The
-whole dynamic friction is {friction:.3f} ({drag_friction:.1f} % of it in drag), but the right
+whole dynamic friction is {friction:.3f} ({drag_friction:.2g} % of it in drag), but the right
 comparison is the net force on a sliding block, gravity less dynamic friction,
 `m* g |sin α − μ_d(w) cos α|` = {margin:.4f}, with the block's water `w` of the rain at that
 step: the drag is {drag_margin:.0f} % of it. {drag_verdict}
