@@ -217,9 +217,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--antecedent-recharge",
         type=float,
-        default=0.3,
+        default=0.15,
         help="the soil starts wet with the steady state of this recharge, "
-        "mm/day (default 0.3, a wet season)",
+        "mm/day (default 0.15, a wet season)",
     )
     run.add_argument("--out", default="mdslide_output", help="output folder")
     run.set_defaults(func=_run)

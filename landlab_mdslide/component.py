@@ -237,7 +237,7 @@ class MDShallowLandslider(Component):
         larger value also turns ground near failure into blocks, which a slide above then
         pushes: the 2D blocks cannot override them, so on a long slope close to failure the
         whole slope is bulldozed as one sheet (in ``mdslide run`` ``seed_fs=1.3`` fails
-        1252 nodes as one sheet, 1.0 fails 320 in 4 landslides). Ground that is not seeded
+        1195 nodes as one sheet, 1.0 fails 155 in 3 landslides). Ground that is not seeded
         is overridden: moving blocks slide over it.
     halo_cells : int
         Cells added around each unstable patch (default 1).
@@ -261,8 +261,9 @@ class MDShallowLandslider(Component):
         stress, and friction decays with the water the soil holds now (paper eq. 3), so it
         recovers as the soil drains. The routing is FlowAccumulator's fields on the grid
         (``flow__receiver_node``, ``flow__upstream_node_order``, ``drainage_area``, and
-        ``flow__receiver_proportions``) when they are there, else a D8 FlowAccumulator run on
-        a private copy of the grid. The water state of a step's end holds through the step
+        ``flow__receiver_proportions``) when they are there, else a multiple-flow-direction
+        FlowAccumulator (MFD, which resolves the convergence of hollows) run on a private
+        copy of the grid. The water state of a step's end holds through the step
         (implicit in time), so trigger times are resolved to the step. ``"paper"``: the
         paper's reading, absorbed water only accumulates where it falls and blocks absorb it
         during the step (trigger times resolved to the block-model step).
@@ -943,7 +944,7 @@ class MDShallowLandslider(Component):
     def _routing_now(self):
         """Return the flow routing of the saturated flow.
 
-        FlowAccumulator's fields when the grid has them, else a private D8 one on the ground
+        FlowAccumulator's fields when the grid has them, else a private MFD one on the ground
         under the active slides (as :meth:`_gradient`), made again when that ground changed:
         with ``update_topography`` a moving slide changes the surface every step, the ground
         only when its patch dissolves.
@@ -956,7 +957,7 @@ class MDShallowLandslider(Component):
         z = self._ground_elevation()
         z = np.where(valid, z, np.max(z[valid]) + 1.0 if valid.any() else 0.0)
         if self._routing is None or not np.array_equal(z, self._routing_elevation):
-            self._routing = sw.routing_of(grid, elevation=z)
+            self._routing = sw.routing_of(grid, elevation=z, flow_director="MFD")
             self._routing_elevation = z
         return self._routing
 

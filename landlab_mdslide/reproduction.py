@@ -260,22 +260,45 @@ def _member_numbers(member, window, dt):
 KE_DEFINITIONS = ("absolute", "signed", "event")
 
 
-def interval(values):
+def interval(values, bounds=(-math.inf, math.inf)):
     """Mean and 95 % confidence interval of the mean (Student t) of the finite ``values``.
 
-    Returns ``(mean, low, high, n)``; NaN where fewer than two values.
+    Returns ``(mean, low, high, n)``; NaN where fewer than two values. The interval is
+    clipped to ``bounds``, the range the quantity can take (counts are >= 0, R-square <= 1):
+    the t interval of a few values near a bound would cross it.
 
     Examples
     --------
     >>> [round(v, 3) for v in interval([1.0, 2.0, 3.0])[:3]]
     [2.0, -0.484, 4.484]
+    >>> [round(v, 3) for v in interval([1.0, 2.0, 3.0], bounds=(0.0, math.inf))[:3]]
+    [2.0, 0.0, 4.484]
     """
     v = np.asarray([x for x in values if x is not None and np.isfinite(x)], dtype=float)
     if v.size < 2:
         mean = float(v.mean()) if v.size else math.nan
         return mean, math.nan, math.nan, int(v.size)
     half = stats.t.ppf(0.975, v.size - 1) * v.std(ddof=1) / math.sqrt(v.size)
-    return float(v.mean()), float(v.mean() - half), float(v.mean() + half), int(v.size)
+    low, high = max(v.mean() - half, bounds[0]), min(v.mean() + half, bounds[1])
+    return float(v.mean()), float(low), float(high), int(v.size)
+
+
+def _bounds(key):
+    """Return the range a report quantity can take."""
+    if "r2" in key:
+        return (-math.inf, 1.0)
+    if key in (
+        "first_trigger_step",
+        "blocks_moved",
+        "broken_bonds",
+        "onsets",
+        "n_bins",
+        "max_mean_speed",
+        "xmin_mle",
+        "exp_beats_power",
+    ) or key.endswith("_a1"):
+        return (0.0, math.inf)
+    return (-math.inf, math.inf)
 
 
 # ------------------------------------------------------------------------- the runs
@@ -325,7 +348,7 @@ def summarise(runs):
             entry = {"n_members": len(members), "no_trigger": silent}
             for key in keys:
                 values = [r.get(key, math.nan) for r in rows]
-                mean, low, high, n = interval(values)
+                mean, low, high, n = interval(values, _bounds(key))
                 finite = [v for v in values if np.isfinite(v)]
                 entry[key] = {
                     "mean": mean,
@@ -360,13 +383,18 @@ def _best_laws(rows):
 
 
 def _ci(entry, key, fmt="{:.3g}"):
-    """``mean [low, high]`` of an aggregated number; ``—`` if there is none."""
+    """``mean [low, high]`` of an aggregated number; ``—`` if there is none.
+
+    ``(n = k)`` follows when fewer members than the ensemble's give the number (a fit that
+    did not converge on the others).
+    """
     e = entry.get(key)
     if not e or not np.isfinite(e["mean"]):
         return "—"
+    few = "" if e["n"] >= entry["n_members"] - entry["no_trigger"] else f" (n = {e['n']})"
     if not np.isfinite(e["low"]):
-        return fmt.format(e["mean"])
-    return f"{fmt.format(e['mean'])} [{fmt.format(e['low'])}, {fmt.format(e['high'])}]"
+        return fmt.format(e["mean"]) + few
+    return f"{fmt.format(e['mean'])} [{fmt.format(e['low'])}, {fmt.format(e['high'])}]{few}"
 
 
 def _range(entry, key, fmt="{:.0f}"):
@@ -393,7 +421,10 @@ def _trend(table, key, reading="force", rule="rest", window=WINDOW_STEPS):
     cases = [_case(table, reading, rule, mu, window)[key] for mu in VISCOSITIES]
     means = [c["mean"] for c in cases]
     rising = all(a < b for a, b in zip(means, means[1:], strict=False))
-    apart = all(a["high"] < b["low"] for a, b in zip(cases, cases[1:], strict=False))
+    apart = all(
+        a["high"] < b["low"] or b["high"] < a["low"]
+        for a, b in zip(cases, cases[1:], strict=False)
+    )
     return rising, apart, means
 
 
@@ -666,28 +697,42 @@ def reproduce(out="docs/reproduction", report=None, seeds=SEEDS, client=None, se
     extra = _figures(runs, table, out)
     t_obs, window, forecast, linear = extra["fukuzono"]
     drag = _drag_margin(runs["force", "rest", 0.05][0])
-    (out / "numbers.json").write_text(
-        json.dumps(
-            {
-                "seeds": list(seeds),
-                "window_steps": WINDOW_STEPS,
-                "windows": list(WINDOWS),
-                "cases": table,
-                "drag": drag,
-                "fukuzono": {
-                    "t_obs": t_obs,
-                    "window": list(window),
-                    "alpha": forecast.alpha,
-                    "t_failure_linear": linear.t_failure,
-                },
-            },
-            indent=1,
-            default=float,
-        )
-        + "\n"
-    )
-    report.write_text(_report_text(table, seeds, out, report, drag, extra))
+    numbers = {
+        "seeds": list(seeds),
+        "window_steps": WINDOW_STEPS,
+        "windows": list(WINDOWS),
+        "cases": table,
+        "drag": drag,
+        "fukuzono": {
+            "t_obs": t_obs,
+            "window": list(window),
+            "alpha": forecast.alpha,
+            "t_failure": forecast.t_failure,
+            "t_failure_linear": linear.t_failure,
+        },
+    }
+    (out / "numbers.json").write_text(json.dumps(numbers, indent=1, default=float) + "\n")
+    report.write_text(render_report(json.loads((out / "numbers.json").read_text()), out, report))
     return report
+
+
+def render_report(numbers, out, report):
+    """Write the report's Markdown from the numbers :func:`reproduce` saved.
+
+    ``numbers`` is the content of ``numbers.json``; ``out`` the figure folder and ``report``
+    the report's path (the figures are linked relative to it). The committed report is this
+    function of the committed numbers (``tests/test_reproduction.py``).
+    """
+    from types import SimpleNamespace
+
+    f = numbers["fukuzono"]
+    forecast = SimpleNamespace(alpha=f["alpha"], t_failure=f["t_failure"])
+    linear = SimpleNamespace(t_failure=f["t_failure_linear"])
+    extra = {"fukuzono": (f["t_obs"], tuple(f["window"]), forecast, linear)}
+    out, report = pathlib.Path(out), pathlib.Path(report)
+    return _report_text(
+        numbers["cases"], tuple(numbers["seeds"]), out, report, numbers["drag"], extra
+    )
 
 
 def _say(rising, apart):
@@ -695,7 +740,9 @@ def _say(rising, apart):
         return "holds: the means follow it and neighbouring 95 % intervals are apart"
     if rising:
         return "the means follow it, but the 95 % intervals overlap: not resolved"
-    return "does not hold"
+    if apart:
+        return "does not hold: the means do not follow it and the intervals are apart"
+    return "not shown: the means do not follow it, but the 95 % intervals overlap"
 
 
 def _verdicts(table):
@@ -735,13 +782,24 @@ def _verdicts(table):
         f"figures): peak mean speeds {', '.join(f'{m:.3f}' for m in means)} for μ = 0.05, "
         f"0.01, 0: {_say(rising, apart)}."
     )
-    rising, apart, means = _trend(table, "b_hist")
-    rising_p, apart_p, means_p = _trend(table, "b_hist", reading="per_step")
+    said = []
+    for reading in READINGS:
+        rising, apart, means = _trend(table, "b_hist", reading=reading)
+        cases = [_case(table, reading=reading, mu=mu)["b_hist"] for mu in VISCOSITIES]
+        inside = [
+            f"{mu:g}"
+            for mu, c in zip(VISCOSITIES, cases, strict=True)
+            if c["low"] <= PAPER_TABLE2[mu]["b"] <= c["high"]
+        ]
+        said.append(
+            f"read {reading.replace('_', ' ')}, ours are "
+            + ", ".join(f"{c['mean']:.2f} [{c['low']:.2f}, {c['high']:.2f}]" for c in cases)
+            + f": {_say(rising, apart)}; the paper's value lies inside our interval at "
+            + (f"μ = {', '.join(inside)}" if inside else "no viscosity")
+        )
     lines.append(
         "* **The inter-event exponent steepens with viscosity** (paper: −2.508, −1.485, "
-        "−1.183 for μ = 0.05, 0.01, 0). With the viscosity read as a force coefficient, ours "
-        f"are {', '.join(f'{m:.2f}' for m in means)}: {_say(rising, apart)}. Read per step "
-        f"(μ/Δt), ours are {', '.join(f'{m:.2f}' for m in means_p)}: {_say(rising_p, apart_p)}."
+        "−1.183 for μ = 0.05, 0.01, 0). With the viscosity " + "; with it ".join(said) + "."
     )
     better = sum(_count(_case(table, mu=mu), "exp_beats_power") for mu in VISCOSITIES)
     r2 = ", ".join(f"{_case(table, mu=mu)['r2_hist']['mean']:.2f}" for mu in VISCOSITIES)
@@ -854,7 +912,9 @@ Generated by `mdslide reproduce --out docs/reproduction`: the paper preset (`doc
 a 60 × 20 lattice, `dt = 0.01`, recorded every step, at the paper's three viscosities, each an
 ensemble of {n} seeds ({seeds}) run through `run_ensemble` (on Dask with `--scheduler` or
 `--workers`; same numbers). Every number below is the ensemble mean with its 95 % confidence
-interval (Student t over the seeds) in brackets; ranges over the seeds in parentheses. All
+interval (Student t over the seeds, clipped to the range the quantity can take) in brackets;
+ranges over the seeds in parentheses; `(n = k)` where only k seeds give the number (a fit
+that did not converge on the others). All
 numbers are also in `numbers.json` beside the figures. The paper does not list all of its
 parameters and reports single runs, so this checks its *qualitative* claims with our preset;
 its values stand beside ours for reference.
@@ -890,7 +950,8 @@ cohesions, the paper's figure 3a.
 Samples: the steps between successive steps at which at least one block starts to move
 (re-triggers of blocks that had stopped count as onsets, as in the paper's "new events").
 They are whole numbers of steps, so the histogram has **unit-width bins**, which the paper's
-own tables imply (SSE / RMSE² gives 12, 17 and 21 bins for its Table 2); logarithmic bins
+own tables imply (SSE / RMSE² of its Table 2 gives 10, 15 and 19 degrees of freedom: 12, 17
+and 21 bins for a two-parameter law, what unit bins over its gaps give); logarithmic bins
 narrower than one step would divide by their width and steepen the exponent by about one.
 `b` is the exponent of `a x^b` fitted to that histogram with the paper's MATLAB-style
 goodness of fit; `b (MLE)` is the discrete maximum-likelihood exponent with its estimated

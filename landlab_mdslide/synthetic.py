@@ -108,7 +108,7 @@ def hollowed_hillslope(
     x, y = grid.x_of_node, grid.y_of_node
     length, width = y.max(), x.max()
     z = _steep_above_a_break(y, length, 0.35, steep_deg, gentle_deg)
-    relief = hollow_relief_m * (0.75 + 0.25 * np.cos(2 * np.pi * x / width))
+    relief = hollow_relief_m * (0.75 + 0.25 * np.cos(2 * np.pi * x / width + 0.5))
     upslope = np.clip((y - 0.2 * length) / (0.8 * length), 0.0, 1.0) ** 0.7
     z = z + relief * 0.5 * (1.0 + np.cos(2 * np.pi * n_hollows * x / width)) * upslope
     grid.add_field("topographic__elevation", z, at="node")

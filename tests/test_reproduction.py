@@ -78,3 +78,9 @@ def test_intervals_are_student_t_of_the_mean():
     assert n == 3 and mean == 2.0
     assert math.isclose(high - mean, 4.302653 / math.sqrt(3), rel_tol=1e-6)  # t(0.975, 2)
     assert math.isnan(rp.interval([1.0])[1])
+
+
+def test_the_committed_report_is_the_committed_numbers_rendered():
+    numbers = json.loads(NUMBERS.read_text())
+    text = rp.render_report(numbers, DOCS / "reproduction", COMMITTED)
+    assert text == COMMITTED.read_text()

@@ -48,7 +48,7 @@ def test_the_hollow_triggers_first_flanks_of_equal_slope_hold():
     assert not np.isfinite(trig[~hollow]).any()  # the flanks have not moved
     assert fs[~hollow & core].min() > 1.0
     wet = grid.at_node["soil__relative_wetness"]
-    assert wet[hollow & core].max() > 1.5 * wet[~hollow & core].max()
+    assert wet[hollow & core].max() > 1.25 * wet[~hollow & core].max()
     # the paper's water stays where it falls: no hollow is wetter, the plane fails alike
     grid = hollow_and_flanks()
     grid.add_full("rainfall__flux", 5.0, at="node")
@@ -368,3 +368,25 @@ def test_a_water_table_at_the_surface_fills_the_pore_space():
     assert wet.max() == 1.0
     full = wet == 1.0
     assert np.allclose(grid.at_node["soil_water__depth"][core][full], 0.4, rtol=1e-12)
+
+
+def test_the_main_job_fails_hollows_first_in_separate_landslides():
+    """`mdslide run`'s built-in storm: several localised landslides, the first in a hollow."""
+    from scipy import ndimage
+
+    from landlab_mdslide import jobs
+    from landlab_mdslide.synthetic import hollowed_hillslope
+
+    grid = hollowed_hillslope()
+    slider, _ = jobs.run_storm(grid, progress=False, antecedent_recharge_mm_per_day=0.15)
+    failed = grid.at_node["landslide__failed"]
+    _, n_slides = ndimage.label(failed.reshape(grid.shape), structure=np.ones((3, 3)))
+    assert n_slides >= 2 and 0 < failed.sum() < 0.25 * grid.core_nodes.size
+    trig = grid.at_node["landslide__trigger_time"]
+    first = int(np.nanargmin(trig))
+    assert trig[first] > 0  # nothing was unstable before the storm
+    width = grid.x_of_node.max()
+    axes = width * np.array([1, 3, 5]) / 6  # the hollows' axes, between the noses
+    assert np.abs(grid.x_of_node[first] - axes).min() <= grid.dx
+    area = slider.drainage_area
+    assert area[first] > np.percentile(area[grid.core_nodes], 90)
