@@ -33,6 +33,7 @@ _M_PER_DAY = 1.0 / 86400.0  # m/s
 _RELEASES = ("unstable", "sources", "both")
 _RHEOLOGIES = ("voellmy", "coulomb")
 _HYDROLOGIES = ("topmodel", "paper")
+_FLOW_DIRECTORS = ("MFD", "D8", "DINF", "Steepest")
 #: Grid fields that, where present, replace a keyword of the same quantity:
 #: field -> (keyword, factor from the field's units to the keyword's).
 _FIELD_FOR_KEYWORD = {
@@ -78,6 +79,7 @@ class SliderOptions:
     porosity: float = sw.POROSITY
     conductivity_m_per_s: float = sw.CONDUCTIVITY_M_PER_S
     antecedent_recharge_mm_per_day: float = 0.0
+    flow_director: str = "MFD"
     release: str = "both"
     rheology: str = "voellmy"
     voellmy_mu: float = 0.1
@@ -162,7 +164,11 @@ class SliderOptions:
             raise ValueError(f"rheology must be one of {_RHEOLOGIES}, got {self.rheology!r}")
         if self.hydrology not in _HYDROLOGIES:
             raise ValueError(f"hydrology must be one of {_HYDROLOGIES}, got {self.hydrology!r}")
-        for name in ("release", "rheology", "hydrology"):
+        if self.flow_director not in _FLOW_DIRECTORS:
+            raise ValueError(
+                f"flow_director must be one of {_FLOW_DIRECTORS}, got {self.flow_director!r}"
+            )
+        for name in ("release", "rheology", "hydrology", "flow_director"):
             object.__setattr__(self, name, str(getattr(self, name)))
         object.__setattr__(self, "update_topography", bool(self.update_topography))
         object.__setattr__(self, "entrainment", bool(self.entrainment))
@@ -279,6 +285,10 @@ class MDShallowLandslider(Component):
     antecedent_recharge_mm_per_day : float
         The soil starts holding the steady state of this recharge (``hydrology="topmodel"``):
         the wetness of a wet season before the storm (default 0: dry soil).
+    flow_director : {"MFD", "D8", "DINF", "Steepest"}
+        Flow director of the soil water's own FlowAccumulator, used when the grid has no
+        FlowAccumulator fields (default "MFD": D8 puts a hollow's water on a few diagonal
+        lines).
     release : {"both", "unstable", "sources"}
         Where blocks come from: the factor-of-safety screen (``"unstable"``), the mapped
         source areas ``mass__wasting_id > 0`` (``"sources"``; released at the first step
@@ -568,6 +578,7 @@ class MDShallowLandslider(Component):
         porosity=sw.POROSITY,
         conductivity_m_per_s=sw.CONDUCTIVITY_M_PER_S,
         antecedent_recharge_mm_per_day=0.0,
+        flow_director="MFD",
         seed=None,
         client=None,
     ):
@@ -957,7 +968,9 @@ class MDShallowLandslider(Component):
         z = self._ground_elevation()
         z = np.where(valid, z, np.max(z[valid]) + 1.0 if valid.any() else 0.0)
         if self._routing is None or not np.array_equal(z, self._routing_elevation):
-            self._routing = sw.routing_of(grid, elevation=z, flow_director="MFD")
+            self._routing = sw.routing_of(
+                grid, elevation=z, flow_director=self._options.flow_director
+            )
             self._routing_elevation = z
         return self._routing
 

@@ -1588,7 +1588,9 @@ weather = ExponentialWeatherer(grid, soil_production_maximum_rate=2e-4,     # m/
                                soil_production_decay_depth=0.5)             # m
 creep = DepthDependentDiffuser(grid, soil_transport_velocity=0.01,          # m/yr
                                soil_transport_decay_depth=0.5)              # m
-slider = MDShallowLandslider(grid)
+# D8 routing for the soil water: on this planar 32-degree slope MFD spreads the water
+# wider, the first storm fails far more soil, and its blocks creep for hours of model time
+slider = MDShallowLandslider(grid, flow_director='D8')
 storms = PrecipitationDistribution(grid, mean_storm_duration=12.0,           # h
                                    mean_interstorm_duration=3.0 * HOURS_PER_YEAR,  # h
                                    mean_storm_depth=60.0,                   # mm

@@ -336,6 +336,7 @@ def test_numpy_scalars_are_accepted_for_dt_and_every_keyword():
         {"conductivity_m_per_s": 0.0},
         {"antecedent_recharge_mm_per_day": -1.0},
         {"hydrology": "bucket"},
+        {"flow_director": "D7"},
     ],
 )
 def test_bad_hydrology_keywords_are_rejected(bad):
