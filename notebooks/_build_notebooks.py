@@ -1117,6 +1117,15 @@ GUIDE = [
         "the soil starts in the TOPMODEL steady state of this recharge: hollows wet, noses dry",
     ),
     (
+        "Water",
+        "flow_director",
+        "'MFD'",
+        "–",
+        "Landlab's FlowAccumulator directors: 'MFD', 'D8', 'DINF', 'Steepest'",
+        "routing of the soil water when the grid has no FlowAccumulator fields; D8 puts a "
+        "hollow's water on a few diagonal lines, MFD spreads it like the terrain",
+    ),
+    (
         "Blocks and numerics",
         "youngs_modulus_pa",
         "5000000.0",
