@@ -7,8 +7,14 @@ lookup, 2-1 bonds, viscosity):
 * ``static``   no block moves and the quiescent skip is off, so every step is computed;
 * ``quiescent`` the paper preset up to its first trigger with the skip on (time per run);
 * ``lammps``   when the ``lammps`` package is installed: the design's anchor, LAMMPS on the
-  same lattice with the same 2-1 force (``pair_style table``), cutoff 1.415, viscous drag and
-  gravity, no friction, one MPI rank and thread (``pip install lammps==2025.7.22.4.0 mpich``).
+  same lattice with the same 2-1 force (``pair_style table``), cutoff 1.415, the same drag
+  (``fix viscous``) and the same net driving force, gravity minus the wet dynamic friction
+  (``fix addforce``), so both lattices slide at the same speed and rebuild their lists alike;
+  one MPI rank and thread (``pip install lammps==2025.7.22.4.0 mpich``). The benchmark prints
+  the ratio of the sliding case, one thread, to it.
+
+Sizes from ``--parallel-from`` on also run with each of ``--threads`` and print the speed-up
+over one thread and whether the bits are the same.
 
 Each figure is the median of ``--repeat`` timed runs after one warm-up run (numba compile).
 
@@ -22,6 +28,7 @@ from __future__ import annotations
 import argparse
 import ctypes
 import json
+import math
 import os
 import platform
 import statistics
@@ -44,6 +51,11 @@ SLIDING = PAPER.replace(
     viscosity=0.01,
 )
 STATIC = PAPER.replace(water_per_step=0.0)
+#: The sliding blocks' driving force per unit mass once wet (a few steps in): gravity minus
+#: dynamic friction, ``g (sin alpha - mu_dlow cos alpha)``; LAMMPS gets it as ``addforce``.
+NET_FORCE = SLIDING.g * (
+    math.sin(math.radians(SLIDING.slope_deg)) - SLIDING.mu_dlow * math.cos(math.radians(SLIDING.slope_deg))
+)
 
 
 def lattice_shape(n_blocks):
@@ -52,16 +64,20 @@ def lattice_shape(n_blocks):
     return max(1, int(round(n_blocks / ny))), ny
 
 
-def time_run(params, n_blocks, n_steps, repeat, quiescent_skip):
+def time_run(params, n_blocks, n_steps, repeat, quiescent_skip, threads=1):
     nx, ny = lattice_shape(n_blocks)
     seconds = []
     for k in range(repeat + 1):  # the first run warms up the compiled kernels
-        model = BlockModel.lattice(nx, ny, params, seed=k, quiescent_skip=quiescent_skip)
+        model = BlockModel.lattice(
+            nx, ny, params, seed=k, quiescent_skip=quiescent_skip, threads=threads
+        )
         start = time.perf_counter()
         model.advance(n_steps)
         seconds.append(time.perf_counter() - start)
     median = statistics.median(seconds[1:])
     return {
+        "threads": threads,
+        "final_x": model.x,  # the last repeat's, for the thread comparison (not in the JSON)
         "blocks": nx * ny,
         "steps": n_steps,
         "seconds": median,
@@ -140,7 +156,7 @@ def time_lammps(n_blocks, n_steps, repeat):
             "neigh_modify every 1 delay 0 check yes",
             "fix 1 all nve",
             "fix 2 all viscous 0.01",
-            "fix 3 all addforce 0.5 0.0 0.0",
+            f"fix 3 all addforce {NET_FORCE:.10f} 0.0 0.0",
             "fix 4 all enforce2d",
             "timestep 0.01",
             "thermo 0",
@@ -191,22 +207,36 @@ def fs_screen(n=1000, repeat=3):
     }
 
 
+def _arrays(value):
+    if isinstance(value, np.ndarray):
+        yield value
+    elif isinstance(value, tuple | list):
+        for item in value:
+            yield from _arrays(item)
+
+
 def state_bytes_per_block(nx=200, ny=50):
-    """Bytes of model state per block (arrays the model keeps between steps)."""
+    """Bytes per block of every array the model holds between steps (its surface apart)."""
     model = BlockModel.lattice(nx, ny, PAPER, seed=0)
-    arrays = [
-        getattr(model, name)
-        for name in BlockModel._STATE_ARRAYS
-        if getattr(model, name).size >= model.n_blocks
-    ]
-    arrays += [*model._bonds, *model._pairs, model._vhx, model._vhy]
-    per_block = sum(a.nbytes for a in arrays) / model.n_blocks
-    surface = model.surface.layers.nbytes / model.n_blocks
+    arrays = {id(a): a for v in vars(model).values() for a in _arrays(v)}
+    per_block = sum(a.nbytes for a in arrays.values()) / model.n_blocks
+    surface = model.surface.zones.nbytes / model.n_blocks
     return {
         "blocks": model.n_blocks,
         "bytes_per_block": per_block,
         "surface_bytes_per_block": surface,
     }
+
+
+def _print_row(case, row):
+    print(
+        f"{case:8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
+        f"{row.get('threads', 1):>2d} thr "
+        f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
+        f"{row['ns_per_particle_step']:7.1f} ns/particle-step"
+        + (f" (moving at end: {row['moving_at_end']})" if row["moving_at_end"] >= 0 else ""),
+        flush=True,
+    )
 
 
 def main(argv=None):
@@ -219,6 +249,12 @@ def main(argv=None):
         help="steps per run (default: about 2e7 particle-steps per run)",
     )
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument(
+        "--threads", type=int, nargs="+", default=[1, 2], help="thread counts of the large runs"
+    )
+    parser.add_argument(
+        "--parallel-from", type=int, default=10**5, help="run several thread counts from here"
+    )
     parser.add_argument("--json", help="also write the results to this JSON file")
     args = parser.parse_args(argv)
 
@@ -226,15 +262,19 @@ def main(argv=None):
     for case, params, skip in (("sliding", SLIDING, True), ("static", STATIC, False)):
         for n in args.sizes:
             steps = args.steps or max(20, min(2000, int(2e7 / n)))
-            row = time_run(params, n, steps, args.repeat, skip)
-            rows.append({"case": case, **row})
-            print(
-                f"{case:8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
-                f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
-                f"{row['ns_per_particle_step']:7.1f} ns/particle-step "
-                f"(moving at end: {row['moving_at_end']})",
-                flush=True,
-            )
+            for threads in args.threads if n >= args.parallel_from else [1]:
+                row = time_run(params, n, steps, args.repeat, skip, threads)
+                if threads > 1:  # same bits as one thread
+                    one = next(r for r in rows if (r["case"], r["blocks"]) == (case, row["blocks"]))
+                    row["speedup"] = one["seconds"] / row["seconds"]
+                    row["same_bits_as_1_thread"] = bool(np.array_equal(one["final_x"], row["final_x"]))
+                rows.append({"case": case, **row})
+                _print_row(case, row)
+                if threads > 1:
+                    print(
+                        f"         {threads} threads: {row['speedup']:.2f}x one thread, same bits: "
+                        f"{row['same_bits_as_1_thread']}"
+                    )
     for n in args.sizes:
         if n < 10**4 or n > 10**5:
             continue  # the design's anchor range
@@ -244,12 +284,12 @@ def main(argv=None):
             print("lammps not installed: no LAMMPS column")
             break
         rows.append({"case": "lammps", **row})
-        print(
-            f"{'lammps':8s} {row['blocks']:>8d} blocks {row['steps']:>5d} steps "
-            f"{row['particle_steps_per_s'] / 1e6:8.2f} M particle-steps/s "
-            f"{row['ns_per_particle_step']:7.1f} ns/particle-step",
-            flush=True,
-        )
+        _print_row("lammps", row)
+        ours = next(r for r in rows if (r["case"], r["blocks"], r["threads"]) == ("sliding", row["blocks"], 1))
+        row["sliding_over_lammps"] = ours["particle_steps_per_s"] / row["particle_steps_per_s"]
+        print(f"         sliding, one thread, over LAMMPS: {row['sliding_over_lammps']:.2f}x")
+    for row in rows:
+        row.pop("final_x", None)
     q = quiescent_phase(args.repeat)
     print(
         f"quiescent phase of the paper run ({q['blocks']} blocks, {q['steps']} steps to the "

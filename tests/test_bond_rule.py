@@ -57,26 +57,13 @@ def test_kernel_breaks_the_bonds_the_reference_rule_names(free_params, rule):
     params = free_params.replace(bond_rule=rule)
     rng = np.random.default_rng(7)
     model = BlockModel.lattice(12, 8, params)
-    model.x += rng.normal(0, 0.2, model.n_blocks)
-    model.y += rng.normal(0, 0.2, model.n_blocks)
-    model._rebuild_pairs()
-    bi, bj, rest, alive = (a.copy() for a in model._bonds[:4])
-    n = model.n_blocks
-    count = K.pair_forces(
-        model.x,
-        model.y,
-        np.zeros(n),
-        np.zeros(n),
-        np.ones(n),
-        bi,
-        bj,
-        rest,
-        alive,
-        *model._pairs,
-        model._nlist[0],
-        model._fparams,
-        np.zeros(4, np.int64),
+    # set_positions computes the forces there and breaks what is past the limit
+    bi, bj, rest = (a.copy() for a in model._bonds[:3])
+    model.set_positions(
+        model.x + rng.normal(0, 0.2, model.n_blocks), model.y + rng.normal(0, 0.2, model.n_blocks)
     )
+    alive = model._bonds[3]
+    count = model.n_broken
     r = np.hypot(model.x[bi] - model.x[bj], model.y[bi] - model.y[bj])
     expected = ref.bond_breaks(r, rest, params)
     assert count == int(expected.sum()) > 0

@@ -6,6 +6,7 @@ import pytest
 from landlab_mdslide.md import BlockModel, pair_energy, pair_force, wet_friction
 from landlab_mdslide.md import _kernels as K
 from landlab_mdslide.md import _reference as ref
+from landlab_mdslide.md.model import _bond_arrays
 
 
 @pytest.mark.parametrize("exponent", [1.0, 0.5, 2.0, 1.7])
@@ -37,28 +38,11 @@ def test_unbonded_pair_is_cut_off_inclusively(free_params):
     # two blocks apart: no bond at construction; approach them to just in / just out
     p = free_params
     for r, inside in [(math.sqrt(2.0), True), (math.sqrt(2.0) * (1 + 1e-6), False), (1.2, True)]:
-        x, y = np.array([0.0, r]), np.zeros(2)
-        fx, fy = np.zeros(2), np.zeros(2)
-        no_bonds = np.empty(0, np.int64)
-        pairs = (np.array([0]), np.array([1]))
         m = BlockModel(np.array([0.0, 5.0]), np.zeros(2), np.ones(2), p)
-        broken = K.pair_forces(
-            x,
-            y,
-            fx,
-            fy,
-            np.ones(2),
-            no_bonds,
-            no_bonds,
-            np.empty(0),
-            np.empty(0, np.uint8),
-            *pairs,
-            1,
-            m._fparams,
-            np.zeros(4, np.int64),
-        )
-        assert broken == 0
+        m.set_positions([0.0, r], [0.0, 0.0])
+        fx, _ = m.pair_force_vectors
         expected = pair_force(r, 1.0, p.stiffness, 1.0) if inside else 0.0
+        assert m.n_bonds == 0
         assert fx[1] == pytest.approx(expected) and fx[0] == pytest.approx(-expected)
 
 
@@ -79,60 +63,36 @@ def _random_blocks(rng, n=150):
     return x[keep], y[keep]
 
 
+def _neighbours(x, y, r_max, capacity=20000):
+    no_bonds = _bond_arrays(np.empty(0), np.empty(0), np.empty(0), np.empty(0), x.size)
+    ptr = np.zeros(x.size + 1, np.int32)
+    nbr_j, count, ok = K.build_neighbours(x, y, r_max, no_bonds, ptr, np.empty(capacity, np.int32))
+    owner = np.repeat(np.arange(x.size), np.diff(ptr))
+    return list(zip(owner.tolist(), nbr_j[:count].tolist(), strict=True)), ok
+
+
 def test_neighbour_search_matches_brute_force(rng):
     x, y = _random_blocks(rng)
-    no_bonds = (
-        np.zeros(x.size + 1, np.int64),
-        np.empty(0, np.int64),
-        np.empty(0, np.int64),
-        np.empty(0, np.uint8),
-    )
     for r_max in (0.5, 1.0, 1.7, 3.1):
-        out = np.empty(20000, np.int64), np.empty(20000, np.int64)
-        count = K.find_pairs(x, y, r_max, *no_bonds, *out)
-        found = {
-            (min(i, j), max(i, j)) for i, j in zip(out[0][:count], out[1][:count], strict=True)
-        }
-        assert len(found) == count
+        entries, ok = _neighbours(x, y, r_max)
+        found = {(min(i, j), max(i, j)) for i, j in entries}
+        assert ok and len(entries) == 2 * len(found)  # each pair once in either block's list
         assert found == ref.pairs_within(x, y, r_max)
 
 
-def test_neighbour_search_reports_overflow(rng):
+def test_neighbour_search_grows_its_list(rng):
     x, y = _random_blocks(rng)
-    no_bonds = (
-        np.zeros(x.size + 1, np.int64),
-        np.empty(0, np.int64),
-        np.empty(0, np.int64),
-        np.empty(0, np.uint8),
-    )
-    small = np.empty(3, np.int64), np.empty(3, np.int64)
-    assert K.find_pairs(x, y, 1.7, *no_bonds, *small) == len(ref.pairs_within(x, y, 1.7))
+    entries, ok = _neighbours(x, y, 1.7, capacity=3)
+    assert ok and len(entries) == 2 * len(ref.pairs_within(x, y, 1.7))
 
 
 def test_kernel_forces_match_reference_and_newton(rng, free_params):
     x, y = _random_blocks(rng)
     model = BlockModel(x, y, np.ones(x.size), free_params)
     # displace the blocks so bonds carry force and new unbonded contacts appear
-    model.x += rng.normal(0, 0.08, x.size)
-    model.y += rng.normal(0, 0.08, x.size)
-    model._rebuild_pairs()
-    fx, fy = np.zeros(x.size), np.zeros(x.size)
+    model.set_positions(x + rng.normal(0, 0.08, x.size), y + rng.normal(0, 0.08, x.size))
+    fx, fy = model.pair_force_vectors
     bi, bj, rest, alive = model._bonds[:4]
-    K.pair_forces(
-        model.x,
-        model.y,
-        fx,
-        fy,
-        np.ones(x.size),
-        bi,
-        bj,
-        rest,
-        alive,
-        *model._pairs,
-        model._nlist[0],
-        model._fparams,
-        np.zeros(4, np.int64),
-    )
     bonds = {(int(i), int(j)): r for i, j, r, a in zip(bi, bj, rest, alive, strict=True) if a}
     rfx, rfy = ref.pair_forces(model.x, model.y, bonds, free_params)
     assert np.abs(fx).max() > 0.1
@@ -146,13 +106,11 @@ def test_repulsive_contacts_have_no_attraction(free_params):
         model = BlockModel(
             [0.0, 1.5], [0.0, 0.0], [1.0, 1.0], free_params, contact_attraction=attraction
         )
-        model.x[1] = 1.2
-        model._rebuild_pairs()
+        model.set_positions([0.0, 1.2], [0.0, 0.0])
         model.run(1)
         fx, _ = model.pair_force_vectors
         assert (fx[1] < 0) == expect_pull
         assert (fx[1] == 0.0) == (not expect_pull)
-        model.x[1] = 0.8
-        model._rebuild_pairs()
+        model.set_positions([0.0, 0.8], [0.0, 0.0])
         model.run(1)
         assert model.pair_force_vectors[0][1] > 0  # contacts always repel when pressed

@@ -6,6 +6,7 @@ from landlab_mdslide.md import BlockModel, Parameters
 from landlab_mdslide.md import _reference as ref
 from landlab_mdslide.md.model import SKIN_FRACTION
 from landlab_mdslide.md.parameters import CUTOFF_TOLERANCE
+from landlab_mdslide.md.surface import Surface
 
 
 def test_same_seed_gives_identical_dataset():
@@ -92,14 +93,69 @@ def test_blow_up_names_the_blocks_and_the_step(free_params):
         model.run(100)
 
 
-def test_too_fast_a_block_is_reported(free_params):
+def test_a_block_may_move_any_distance_in_a_step(free_params):
+    # a spacing per step, three times the Verlet skin: the list is rebuilt after the drift
     model = BlockModel([0.0], [0.0], [1.0], free_params, vx=[100.0])
-    with pytest.raises(RuntimeError, match="block 0 moved more than half"):
-        model.run(10)
+    model.run(10)
+    assert model.x.tolist() == [10.0] and model.vx.tolist() == [100.0]
+
+
+def test_a_lattice_sliding_at_045_spacing_per_step_runs_and_keeps_its_bonds(free_params):
+    vx = 0.45 * free_params.spacing / free_params.dt
+    model = BlockModel.lattice(12, 5, free_params, vx=np.full(60, vx), vy=np.full(60, 0.3 * vx))
+    x0, y0 = model.x.copy(), model.y.copy()
+    model.run(300, record_every=300)
+    assert model.n_broken == 0 and model.moving.all()
+    np.testing.assert_allclose(model.x - x0, 300 * 0.45, rtol=1e-9)
+    np.testing.assert_allclose(model.y - y0, 300 * 0.135, rtol=1e-9)
+    fx, fy = model.pair_force_vectors
+    assert np.abs(fx).max() < 1e-6 and np.abs(fy).max() < 1e-6
+
+
+def test_contacts_are_found_whatever_the_speed(free_params):
+    # two lattices cross each other in offset lanes at 0.9 spacing per step relative speed:
+    # after every step the pair forces are the brute-force ones (no contact missed)
+    p = free_params.replace(stiffness=1e-3)
+    y = np.arange(4.0)
+    x = np.repeat([0.0, 1.0, 2.0], 4)
+    model = BlockModel(
+        np.r_[x, x + 8.0],
+        np.r_[np.tile(y, 3), np.tile(y, 3) + 0.5],
+        np.ones(24),
+        p,
+        vx=np.r_[np.full(12, 45.0), np.full(12, -45.0)],
+    )
+    bonds = dict(zip(zip(*(b.tolist() for b in model._bonds[:2])), model._bonds[2].tolist()))
+    touched = 0
+    for _ in range(30):
+        model.advance(1)
+        fx, fy = ref.pair_forces(model.x, model.y, bonds, p)
+        got_x, got_y = model.pair_force_vectors
+        np.testing.assert_allclose(got_x, fx, atol=1e-12)
+        np.testing.assert_allclose(got_y, fy, atol=1e-12)
+        touched += int(np.any(np.abs(fx[:12]) > 0))
+    assert touched > 5  # the lattices did meet
+
+
+def test_a_step_beyond_the_bonds_stability_limit_is_refused(free_params):
+    p = free_params.replace(stiffness=1e5)
+    with pytest.raises(ValueError, match=r"Parameters.dt = 0.01 is beyond the stability limit"):
+        BlockModel.lattice(4, 4, p)
+    assert BlockModel.lattice(4, 4, free_params).stable_dt() > free_params.dt
+
+
+def test_a_fast_block_never_crosses_a_wall_one_zone_thick(free_params):
+    layers = np.zeros((9, 12, 3))
+    layers[8, 6] = 1.0  # a wall across the plane, one zone thick
+    surface = Surface(0.0, 0.0, 1.0, layers)
+    # 2.5 zones per step: without sub-moves the block would jump the wall in one step
+    model = BlockModel([1.5], [1.5], [1.0], free_params, vx=[250.0], surface=surface)
+    model.run(20)
+    assert 5.0 <= model.x[0] < 6.0 and model.vx[0] == 0.0
 
 
 def test_pair_list_grows_when_blocks_crowd(free_params):
-    # a dense cloud: more unbonded candidate pairs than the initial list (4 n + 16) holds
+    # a dense cloud: more unbonded neighbours than the initial list (n + 16) holds
     rng = np.random.default_rng(0)
     x, y = rng.uniform(0, 12, 1500), rng.uniform(0, 12, 1500)
     keep = np.ones(x.size, bool)
@@ -108,16 +164,14 @@ def test_pair_list_grows_when_blocks_crowd(free_params):
             keep[(np.hypot(x - x[i], y - y[i]) < 0.25) & (np.arange(x.size) > i)] = False
     x, y = x[keep], y[keep]
     model = BlockModel(x, y, np.ones(x.size), free_params)
-    n_pairs = int(model._nlist[0])
-    assert n_pairs > 4 * x.size + 16  # it had to grow
+    n_entries = int(model._nlist[0])
+    assert n_entries > x.size + 16  # more than the list held at first: it had to grow
     bonded = set(zip(model._bonds[0].tolist(), model._bonds[1].tolist(), strict=True))
     r_list = free_params.cutoff * (1 + CUTOFF_TOLERANCE) + SKIN_FRACTION * free_params.spacing
-    found = {
-        (min(i, j), max(i, j))
-        for i, j in zip(
-            model._pairs[0][:n_pairs].tolist(), model._pairs[1][:n_pairs].tolist(), strict=True
-        )
-    }
+    owner = np.repeat(np.arange(x.size), np.diff(model._nbr_ptr))
+    entries = list(zip(owner.tolist(), model._nbr_j[:n_entries].tolist(), strict=True))
+    found = {(min(i, j), max(i, j)) for i, j in entries}
+    assert len(entries) == 2 * len(found)  # each pair in both blocks' lists
     assert found == ref.pairs_within(x, y, r_list) - bonded
 
 

@@ -1,13 +1,29 @@
 """Compiled loops of the block model. Plain arrays in, arrays mutated in place.
 
-Nothing here validates or allocates per step: :class:`~landlab_mdslide.md.model.BlockModel`
-owns the arrays, checks its inputs and turns the status codes returned here into exceptions.
+Nothing here validates: :class:`~landlab_mdslide.md.model.BlockModel` owns the arrays, checks
+its inputs and turns the status codes returned here into exceptions. One step is velocity
+Verlet with stick/slip, in three passes over the blocks (:func:`advance`):
 
-Layout of the small bookkeeping arrays (all int64 unless noted):
+1. **kick and drift** (:func:`_kick_drift`): ``v' = v + dt/2 a`` with friction that never
+   reverses a velocity, then ``x += dt v'`` (in sub-moves that never skip a wall zone);
+2. **neighbours** (:func:`build_neighbours`): the Verlet list is rebuilt *after* the drift
+   whenever some block may have moved half the skin since the last build, so a block may
+   move any distance in a step;
+3. **forces and stick/slip** (:func:`_forces_and_update`): each block gathers its own pair
+   forces (its bonds, then its contacts, in a fixed order), then the threshold test of paper
+   eq. "condition" and the second half kick.
+
+Each pass writes only its own block's entries, so the passes run in parallel (``prange``)
+with the same bits for any thread count: :func:`advance_parallel` is :func:`advance` compiled
+with ``parallel=True``, and the serial one is used for small models.
+
+Layout of the bookkeeping arrays (int64 unless noted):
 
 ``clock``     ``[step, water_step_base, run_start]``
 ``counters``  ``[n_moving, n_started, n_stopped, n_broken]`` (started/stopped since last record)
-``nlist``     ``[n_pairs, rebuild_requested]``
+``nlist``     ``[n_entries, rebuild_requested]``
+``drift``     float64 ``[bound]``: the sum, over the steps since the list was built, of the
+              longest move of any block in the step (no block moved farther since the build)
 ``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, v_threshold, break_force,
               min_distance, skin, contact_attraction, contact_damping, bond_rule]``
               (``bond_rule``: the index of ``Parameters.bond_rule`` in
@@ -20,6 +36,15 @@ Layout of the small bookkeeping arrays (all int64 unless noted):
               length: a drag deceleration ``turbulence * |v|^2``; 0 is Coulomb friction),
               ``mu_dyn_dry, mu_dyn_wet`` (the block's own dynamic friction, dry and fully
               wet, carried with it; negative: the zone's ``mu_d, mu_dlow``)
+bonds         ``bond_i < bond_j`` (int32, sorted by ``(i, j)``), ``bond_rest`` (float64),
+              ``bond_alive`` (uint8: 1 intact, 0 broken; 2 only inside a force pass: broken
+              in it), ``out_ptr`` (int32, n + 1: block ``i``'s bonds to higher blocks are
+              ``out_ptr[i]:out_ptr[i + 1]``), ``in_ptr``, ``in_id`` (int32: the ids of its bonds
+              to lower blocks are ``in_id[in_ptr[i]:in_ptr[i + 1]]``)
+neighbours    ``nbr_ptr`` (int32, n + 1), ``nbr_j`` (int32): per block, the other blocks
+              within the list range that are not intact bonds (both directions)
+``surf``      float64, shape (nx, ny, 9): the zones' layers (:data:`~.surface.LAYERS`),
+              zone-major (:attr:`~.surface.Surface.zones`)
 ``geom``      float64 ``[mode, a0, ax, ay, b0, bx, by, off_x, off_y, bounded]``: the zone of a
               point ``(x, y)``. Mode 0 (axis-aligned): ``ix = floor((x - a0) / ax)``,
               ``iy = floor((y - b0) / ax)``. Mode 1 (affine): ``ix = floor(a0 + ax x + ay y) -
@@ -32,14 +57,23 @@ Layout of the small bookkeeping arrays (all int64 unless noted):
 from __future__ import annotations
 
 import math
+from types import FunctionType
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
-from .forces import pair_energy, pair_force
+from .forces import (
+    friction_at,
+    friction_floor,
+    margin_rate_bound,
+    pair_energy,
+    pair_force,
+    wetting_decay,
+)
 from .parameters import CUTOFF_TOLERANCE
+from .surface import LAYERS
 
-OK, PAIR_OVERFLOW, TOO_CLOSE, NOT_FINITE, STEP_TOO_LONG, AT_EDGE = 0, 1, 2, 3, 4, 5
+OK, TOO_CLOSE, NOT_FINITE, AT_EDGE, TOO_SPREAD = 0, 2, 3, 5, 6
 
 # fparams slots
 (
@@ -71,8 +105,21 @@ N_FPARAMS = 12
     MU_DYN_WET,
 ) = range(10)
 N_BLOCK_PROPS = 10
-# surface layers (see surface.LAYERS)
-WALL = 8
+# the surface's layers, last axis of ``surf``
+MU_S, MU_SLOW, MU_D, MU_DLOW, COHESION, G_X, G_Y, G_NORMAL, WALL = (
+    LAYERS.index(name)
+    for name in (
+        "mu_s",
+        "mu_slow",
+        "mu_d",
+        "mu_dlow",
+        "cohesion",
+        "g_x",
+        "g_y",
+        "g_normal",
+        "wall",
+    )
+)
 # geom slots
 G_MODE, G_A0, G_AX, G_AY, G_B0, G_BX, G_BY, G_OFF_X, G_OFF_Y, G_BOUNDED = range(10)
 N_GEOM = 10
@@ -81,7 +128,11 @@ N_GEOM = 10
 KE, PE, N_MOVING, N_STARTED, N_STOPPED, N_BROKEN, X_COM, Y_COM = range(8)
 N_SCALARS = 8
 
-_INV_E = math.exp(-1.0)
+#: Positions spread over more than this many list ranges mean the integration blew up.
+MAX_SPREAD = 1e9
+
+
+# ------------------------------------------------------------------ zones of the surface
 
 
 @njit(cache=True, inline="always")
@@ -116,6 +167,16 @@ def _zone(x, y, geom, nsx, nsy):
 
 
 @njit(cache=True, inline="always")
+def _zone_length(geom):
+    """Return the shortest move that can change a point's zone index (length)."""
+    if geom[G_MODE] == 0.0:
+        return geom[G_AX]
+    return 1.0 / max(
+        math.sqrt(geom[G_AX] ** 2 + geom[G_AY] ** 2), math.sqrt(geom[G_BX] ** 2 + geom[G_BY] ** 2)
+    )
+
+
+@njit(cache=True, inline="always")
 def _near_edge(x, y, geom, nsx, nsy):
     """On a bounded surface: whether ``(x, y)`` lies in or beyond its outermost ring of zones."""
     if geom[G_BOUNDED] == 0.0:
@@ -126,14 +187,14 @@ def _near_edge(x, y, geom, nsx, nsy):
 
 @njit(cache=True, inline="always")
 def _is_wall(x, y, surf, geom):
-    ix, iy = _zone(x, y, geom, surf.shape[1], surf.shape[2])
-    return surf[WALL, ix, iy] == 1.0
+    ix, iy = _zone(x, y, geom, surf.shape[0], surf.shape[1])
+    return surf[ix, iy, WALL] == 1.0
 
 
 @njit(cache=True, inline="always")
 def _is_outlet(x, y, surf, geom):
-    ix, iy = _zone(x, y, geom, surf.shape[1], surf.shape[2])
-    return surf[WALL, ix, iy] == 2.0
+    ix, iy = _zone(x, y, geom, surf.shape[0], surf.shape[1])
+    return surf[ix, iy, WALL] == 2.0
 
 
 @njit(cache=True)
@@ -144,6 +205,9 @@ def zones_of(x, y, geom, nsx, nsy):
     for i in range(x.size):
         ix[i], iy[i] = _zone(x[i], y[i], geom, nsx, nsy)
     return ix, iy
+
+
+# ------------------------------------------------------------------ one block's forces
 
 
 @njit(cache=True, inline="always")
@@ -157,26 +221,26 @@ def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
 
     Paper eq. "condition": ``F_a = F_g + sum_j F_ij - mu v`` with ``F_g = m* g_t`` (eq. 1,
     ``m* = m + w``); threshold ``F_s + c' = m* g cos(alpha) mu_s,eff + c'`` (eq. 3 corrected,
-    :func:`~landlab_mdslide.md.forces.wet_friction` written out to share its exponential);
-    dynamic friction deceleration ``g cos(alpha) mu_d,eff`` (eq. 4 corrected: the paper drops
-    ``g``; its direction is applied by :func:`_kick`), plus, for the Voellmy law of the grid
-    component, the turbulent term ``g |v|^2 / (xi h)`` with the velocity ``(vx, vy)`` passed
-    in (the half-step velocity). The zone's cohesion is scaled by the block's ``area`` (1 in
-    paper mode, where cohesion is a force per block).
+    :func:`~landlab_mdslide.md.forces.wet_friction`, its exponential shared by both
+    frictions); dynamic friction deceleration ``g cos(alpha) mu_d,eff`` (eq. 4 corrected: the
+    paper drops ``g``; its direction is applied by :func:`_kick`), plus, for the Voellmy law
+    of the grid component, the turbulent term ``g |v|^2 / (xi h)`` with the velocity ``(vx,
+    vy)`` passed in (the half-step velocity). The zone's cohesion is scaled by the block's
+    ``area`` (1 in paper mode, where cohesion is a force per block).
     """
-    ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
+    ix, iy = _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
     m_star = blocks[MASS, i] + water
-    decay = math.exp(-water / blocks[WATER_REF, i])  # the same wetting for both frictions
-    mu_s = surf[1, ix, iy] + (surf[0, ix, iy] - surf[1, ix, iy]) * decay
+    decay = wetting_decay(water, blocks[WATER_REF, i])
+    mu_s = friction_at(surf[ix, iy, MU_S], surf[ix, iy, MU_SLOW], decay)
     if blocks[MU_DYN_DRY, i] >= 0.0:  # the moving soil carries its own rheology
-        mu_d = blocks[MU_DYN_WET, i] + (blocks[MU_DYN_DRY, i] - blocks[MU_DYN_WET, i]) * decay
+        mu_d = friction_at(blocks[MU_DYN_DRY, i], blocks[MU_DYN_WET, i], decay)
     else:
-        mu_d = surf[3, ix, iy] + (surf[2, ix, iy] - surf[3, ix, iy]) * decay
-    g_normal = surf[7, ix, iy]
+        mu_d = friction_at(surf[ix, iy, MU_D], surf[ix, iy, MU_DLOW], decay)
+    g_normal = surf[ix, iy, G_NORMAL]
     drag = blocks[DRAG, i]
-    fa_x = m_star * surf[5, ix, iy] + fx[i] - drag * vx
-    fa_y = m_star * surf[6, ix, iy] + fy[i] - drag * vy
-    threshold = m_star * g_normal * mu_s + surf[4, ix, iy] * blocks[AREA, i]
+    fa_x = m_star * surf[ix, iy, G_X] + fx[i] - drag * vx
+    fa_y = m_star * surf[ix, iy, G_Y] + fy[i] - drag * vy
+    threshold = m_star * g_normal * mu_s + surf[ix, iy, COHESION] * blocks[AREA, i]
     a_friction = g_normal * mu_d + blocks[TURBULENCE, i] * (vx * vx + vy * vy)
     return m_star, fa_x, fa_y, threshold, a_friction
 
@@ -200,16 +264,18 @@ def _loaded(fa_x, fa_y, threshold):
 def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
     """Tell whether static block ``i`` holds whatever its wetting: ``|F_a| < F_s,min + c'``.
 
-    ``mu_s,eff >= mu_slow``, so the threshold is at least ``m* g cos(alpha) mu_slow + c'``;
-    a block below that needs no exponential to know it stays put. Exact: it says yes only
-    where :func:`_loaded` would say no (the same ``F_a``, a threshold no larger).
+    The threshold is at least ``m* g cos(alpha) mu_floor + c'``
+    (:func:`~landlab_mdslide.md.forces.friction_floor`); a block below that needs no
+    exponential to know it stays put. Exact: it says yes only where :func:`_loaded` would say
+    no (the same ``F_a``, a threshold no larger).
     """
-    ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
+    ix, iy = _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
     m_star = blocks[MASS, i] + water
     drag = blocks[DRAG, i]
-    fa_x = m_star * surf[5, ix, iy] + fx[i] - drag * 0.0
-    fa_y = m_star * surf[6, ix, iy] + fy[i] - drag * 0.0
-    floor = m_star * surf[7, ix, iy] * surf[1, ix, iy] + surf[4, ix, iy] * blocks[AREA, i]
+    fa_x = m_star * surf[ix, iy, G_X] + fx[i] - drag * 0.0
+    fa_y = m_star * surf[ix, iy, G_Y] + fy[i] - drag * 0.0
+    mu_floor = friction_floor(surf[ix, iy, MU_S], surf[ix, iy, MU_SLOW])
+    floor = m_star * surf[ix, iy, G_NORMAL] * mu_floor + surf[ix, iy, COHESION] * blocks[AREA, i]
     return fa_x * fa_x + fa_y * fa_y < floor * floor
 
 
@@ -241,241 +307,280 @@ def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
 
 
 @njit(cache=True, inline="always")
-def _stop(i, vx, vy, moving, counters, nlist, damped):
-    """Stop block ``i`` (it sticks, or stops on an outlet): at rest, counted as stopped.
+def _drift_by_walls(x0, y0, vx, vy, dt, surf, geom, max_move):
+    """Drift ``x += dt v'`` from ``(x0, y0)`` that never ends in, or crosses, a wall zone.
 
-    When the last moving block stops, a list rebuild is requested so that its dashpot forces
-    are dropped before a quiet spell freezes the pair forces.
+    The move is cut into sub-moves of at most ``max_move`` (half a zone), each checked: where
+    one would end in a wall, the block moves along the one plane axis that stays clear (the
+    other velocity component is lost: an inelastic wall), or stays put with no velocity.
+    Returns the new position and velocity.
     """
-    vx[i] = 0.0
-    vy[i] = 0.0
-    moving[i] = 0
-    counters[0] -= 1
-    counters[2] += 1
-    if damped and counters[0] == 0:
-        nlist[1] = 1
+    sx, sy = dt * vx, dt * vy
+    length = _norm(sx, sy)
+    n_sub = 1
+    if length > max_move and length < max_move * 1e6:
+        n_sub = int(math.ceil(length / max_move))
+        sx, sy = sx / n_sub, sy / n_sub
+    px, py = x0, y0
+    for _ in range(n_sub):
+        nx_ = px + sx
+        ny_ = py + sy
+        if _is_wall(nx_, ny_, surf, geom):
+            if not _is_wall(nx_, py, surf, geom):
+                ny_ = py
+                vy, sy = 0.0, 0.0
+            elif not _is_wall(px, ny_, surf, geom):
+                nx_ = px
+                vx, sx = 0.0, 0.0
+            else:
+                return px, py, 0.0, 0.0
+        px, py = nx_, ny_
+    return px, py, vx, vy
 
 
 @njit(cache=True, inline="always")
-def _drift_by_walls(i, x, y, vhx, vhy, dt, surf, geom):
-    """Drift ``x += dt v'`` of block ``i`` that never ends in a wall zone.
+def _pair_terms(fparams):
+    """Return the pair law's constants: spacing, k, b, cutoff, bond limits, contact range."""
+    r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
+    r_contact = r_cut if fparams[CONTACT_ATTRACTION] != 0.0 else fparams[SPACING]
+    return (
+        fparams[SPACING],
+        fparams[STIFFNESS],
+        fparams[EXPONENT],
+        r_cut,
+        r_cut / fparams[SPACING],
+        fparams[BOND_RULE] != 0.0,
+        fparams[BREAK_FORCE],
+        fparams[MIN_DISTANCE],
+        r_contact,
+        fparams[CONTACT_DAMPING],
+    )
 
-    If the full move would, the block moves along the one plane axis that stays clear (the
-    other velocity component is lost: an inelastic wall), or stays put with no velocity.
+
+@njit(cache=True, inline="always")
+def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
+    """Return the normal dashpot of a bond or pressed contact, per unit of ``(dx, dy)``.
+
+    ``f = -2 zeta sqrt(k_ij / R  m_eff) v_n`` along the pair, with ``k_ij / R`` the pair's
+    linear stiffness at rest, ``m_eff = m_i m_j / (m_i + m_j)`` and ``v_n`` the normal
+    relative velocity (the half-step one): the damping of a soft-sphere DEM contact, ratio
+    ``zeta = contact_damping`` (0 in paper mode). Opposite for the two blocks, so it
+    conserves momentum while it dissipates energy.
     """
-    nx_ = x[i] + dt * vhx[i]
-    ny_ = y[i] + dt * vhy[i]
-    if _is_wall(nx_, ny_, surf, geom):
-        if not _is_wall(nx_, y[i], surf, geom):
-            ny_ = y[i]
-            vhy[i] = 0.0
-        elif not _is_wall(x[i], ny_, surf, geom):
-            nx_ = x[i]
-            vhx[i] = 0.0
-        else:
-            nx_, ny_ = x[i], y[i]
-            vhx[i] = 0.0
-            vhy[i] = 0.0
-    x[i] = nx_
-    y[i] = ny_
+    v_n = ((vx[i] - vx[j]) * dx + (vy[i] - vy[j]) * dy) / r
+    if v_n == 0.0:
+        return 0.0
+    m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
+    c = 2.0 * zeta * math.sqrt(k * min(kscale[i], kscale[j]) / spacing * m_eff)
+    return -c * v_n / r
 
 
-@njit(cache=True)
-def find_pairs(x, y, r_max, bond_ptr, bond_adj, bond_adj_id, bond_alive, out_i, out_j):
-    """Pairs closer than ``r_max`` that are not intact bonds, in O(N log N).
-
-    Blocks are binned into square cells of side ``r_max`` and sorted by cell key; each block
-    then scans its own cell and four of its eight neighbour cells (a half stencil, so each
-    pair is seen once) through binary search on the sorted keys. Writes at most
-    ``out_i.size`` pairs and returns how many pairs there are (more than the capacity means
-    the caller must grow ``out_i, out_j`` and call again).
-    """
-    n = x.size
-    if n < 2:
-        return 0
-    xmin, ymin, ymax = x.min(), y.min(), y.max()
-    ncy = int((ymax - ymin) / r_max) + 3
-    keys = np.empty(n, dtype=np.int64)
-    for i in range(n):
-        keys[i] = (int((x[i] - xmin) / r_max) + 1) * ncy + int((y[i] - ymin) / r_max) + 1
-    order = np.argsort(keys, kind="mergesort")
-    skeys = keys[order]
-    r2max = r_max * r_max
-    capacity = out_i.size
-    count = 0
-    for a in range(n):
-        i = order[a]
-        k = skeys[a]
-        lo2 = np.searchsorted(skeys, k + ncy - 1)
-        hi2 = np.searchsorted(skeys, k + ncy + 2)
-        hi1 = np.searchsorted(skeys, k + 2)
-        for rng in range(2):
-            lo, hi = (a + 1, hi1) if rng == 0 else (lo2, hi2)
-            for b in range(lo, hi):
-                j = order[b]
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                if dx * dx + dy * dy > r2max:
-                    continue
-                bonded = False
-                for s in range(bond_ptr[i], bond_ptr[i + 1]):
-                    if bond_adj[s] == j and bond_alive[bond_adj_id[s]]:
-                        bonded = True
-                        break
-                if bonded:
-                    continue
-                if count < capacity:
-                    out_i[count] = i
-                    out_j[count] = j
-                count += 1
-    return count
-
-
-@njit(cache=True)
-def pair_forces(
-    x,
-    y,
-    fx,
-    fy,
-    kscale,
-    bond_i,
-    bond_j,
-    bond_rest,
-    bond_alive,
-    pair_i,
-    pair_j,
-    n_pairs,
-    fparams,
-    info,
-):
-    """Pair forces of all blocks into ``fx, fy`` (Newton's third law, each pair once).
+@njit(cache=True, inline="always")
+def _gather(i, x, y, vx, vy, kscale, mass, bonds, nbr_ptr, nbr_j, law):
+    """Sum of the pair forces on block ``i``: its bonds, then its contacts (a fixed order).
 
     Intact bonds use their own rest length (the initial distance of the pair, so the initial
     state is force-free) and break when stretched past ``rest * cutoff / spacing`` (bond rule
     ``rest``) or past ``cutoff`` (rule ``cutoff``, the paper's single interaction range for
     every pair) or, when ``break_force`` is finite, when their tension exceeds it (see
-    ``Parameters.bond_rule``; the cutoff is inclusive either way); a broken bond is an ordinary
-    pair from that step on. Other pairs interact at rest length ``spacing`` within the
+    ``Parameters.bond_rule``; the cutoff is inclusive either way); in the step it breaks, a
+    bond is an ordinary contact. Contacts interact at rest length ``spacing`` within the
     inclusive ``cutoff`` (or, when ``contact_attraction`` is 0, only while closer than
     ``spacing``: repulsive contacts). A pair's stiffness and break force are scaled by the
     smaller ``kscale`` of its two blocks (1 in paper mode; the soil thickness in the grid
-    component, so a thin block's bonds are as soft as it is light). Returns the number of
-    bonds broken in this call, or -1 when two blocks came closer than ``min_distance``
-    (``info`` names them).
+    component, so a thin block's bonds are as soft as it is light). A bond breaking is marked
+    (``alive = 2``) and counted by its lower block only, and both ends decide it from the
+    same numbers, so the sum is the same whichever end is computed first.
+
+    Returns ``(fx, fy, n_broken, j)`` with ``j >= 0`` a block closer than ``min_distance``.
     """
-    fx[:] = 0.0
-    fy[:] = 0.0
-    spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
-    r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
-    stretch_max = r_cut / spacing
-    cutoff_rule = fparams[BOND_RULE] != 0.0
-    break_force, r_min = fparams[BREAK_FORCE], fparams[MIN_DISTANCE]
-    r_contact = r_cut if fparams[CONTACT_ATTRACTION] != 0.0 else spacing
+    bond_i, bond_j, bond_rest, bond_alive, out_ptr, in_ptr, in_id = bonds
+    spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = law
+    damped = zeta > 0.0
+    xi, yi, ki = x[i], y[i], kscale[i]
+    fx = 0.0
+    fy = 0.0
     broken = 0
-    for m in range(bond_i.size):
-        if not bond_alive[m]:
+    n_out = out_ptr[i + 1] - out_ptr[i]
+    for s in range(n_out + in_ptr[i + 1] - in_ptr[i]):
+        if s < n_out:
+            m = out_ptr[i] + s
+            j = bond_j[m]
+        else:
+            m = in_id[in_ptr[i] + s - n_out]
+            j = bond_i[m]
+        if bond_alive[m] == 0:
             continue
-        i, j = bond_i[m], bond_j[m]
-        dx = x[i] - x[j]
-        dy = y[i] - y[j]
+        dx = xi - x[j]
+        dy = yi - y[j]
         r = math.sqrt(dx * dx + dy * dy)
         if r < r_min:
-            info[2], info[3] = i, j
-            return -1
+            return fx, fy, broken, j
         rest = bond_rest[m]
-        scale = min(kscale[i], kscale[j])
+        scale = min(ki, kscale[j])
         f = pair_force(r, rest, k * scale, b)
         r_break = r_cut if cutoff_rule else rest * stretch_max
         if r > r_break or -f > break_force * scale:
-            bond_alive[m] = 0
-            broken += 1
-            # from now on an ordinary contact, which the neighbour list only learns at its
-            # next rebuild: apply the contact law here for this step
+            if s < n_out:
+                bond_alive[m] = 2
+                broken += 1
             if r > r_contact:
                 continue
-            f = pair_force(r, spacing, k * scale, b)
-        f /= r
-        fx[i] += f * dx
-        fy[i] += f * dy
-        fx[j] -= f * dx
-        fy[j] -= f * dy
-    r2_cut = r_contact * r_contact
-    for p in range(n_pairs):
-        i, j = pair_i[p], pair_j[p]
-        dx = x[i] - x[j]
-        dy = y[i] - y[j]
+            f = pair_force(r, spacing, k * scale, b) / r
+        else:
+            f /= r
+            if damped:
+                f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
+        fx += f * dx
+        fy += f * dy
+    r2_contact = r_contact * r_contact
+    for s in range(nbr_ptr[i], nbr_ptr[i + 1]):
+        j = nbr_j[s]
+        dx = xi - x[j]
+        dy = yi - y[j]
         r2 = dx * dx + dy * dy
-        if r2 > r2_cut:
+        if r2 > r2_contact:
             continue
         r = math.sqrt(r2)
         if r < r_min:
+            return fx, fy, broken, j
+        f = pair_force(r, spacing, k * min(ki, kscale[j]), b) / r
+        if damped and r < spacing:
+            f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
+        fx += f * dx
+        fy += f * dy
+    return fx, fy, broken, -1
+
+
+@njit(cache=True)
+def settle_breaks(bond_alive):
+    """Turn the bonds marked broken in the last force pass (2) into broken bonds (0)."""
+    for m in range(bond_alive.size):
+        if bond_alive[m] == 2:
+            bond_alive[m] = 0
+
+
+@njit(cache=True)
+def pair_forces(x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, info):
+    """Pair forces of all blocks into ``fx, fy`` (:func:`_gather` per block), one pass.
+
+    Returns the number of bonds broken, or -1 when two blocks came closer than
+    ``min_distance`` (``info[2:]`` names them).
+    """
+    law = _pair_terms(fparams)
+    broken = 0
+    for i in range(x.size):
+        fx[i], fy[i], n_broken, j = _gather(
+            i, x, y, vx, vy, kscale, mass, bonds, nbr_ptr, nbr_j, law
+        )
+        broken += n_broken
+        if j >= 0:
             info[2], info[3] = i, j
             return -1
-        f = pair_force(r, spacing, k * min(kscale[i], kscale[j]), b) / r
-        fx[i] += f * dx
-        fy[i] += f * dy
-        fx[j] -= f * dx
-        fy[j] -= f * dy
+    if broken:
+        settle_breaks(bonds[3])
     return broken
 
 
-@njit(cache=True)
-def pair_damping(
-    x,
-    y,
-    vx,
-    vy,
-    fx,
-    fy,
-    kscale,
-    mass,
-    bond_i,
-    bond_j,
-    bond_alive,
-    pair_i,
-    pair_j,
-    n_pairs,
-    fparams,
-):
-    """Add a normal dashpot to every intact bond and every pressed contact (``r < R``).
+# ------------------------------------------------------------------ neighbour list
 
-    ``f = -2 zeta sqrt(k_ij / R  m_eff) v_n`` along the pair, with ``k_ij / R`` the pair's
-    linear stiffness at rest, ``m_eff = m_i m_j / (m_i + m_j)`` and ``v_n`` the normal
-    relative velocity (the half-step one): the damping of a soft-sphere DEM contact, ratio
-    ``zeta = contact_damping`` (0 in paper mode). Pairwise opposite, so it conserves
-    momentum while it dissipates energy.
+
+def _cell_keys(x, y, r_max):
+    """Cell of side ``r_max`` of each block, as a sortable key, and the key's row stride.
+
+    Returns ``(keys, ncy)``, or ``(keys, -1)`` when the blocks spread over more than
+    :data:`MAX_SPREAD` cells in a direction (the integration blew up).
     """
-    zeta = fparams[CONTACT_DAMPING]
-    spacing, k = fparams[SPACING], fparams[STIFFNESS]
-    for m in range(bond_i.size + n_pairs):
-        if m < bond_i.size:
-            if not bond_alive[m]:
-                continue
-            i, j = bond_i[m], bond_j[m]
-        else:
-            i, j = pair_i[m - bond_i.size], pair_j[m - bond_i.size]
-        dx = x[i] - x[j]
-        dy = y[i] - y[j]
-        r = math.sqrt(dx * dx + dy * dy)
-        if m >= bond_i.size and r >= spacing:
-            continue
-        v_n = ((vx[i] - vx[j]) * dx + (vy[i] - vy[j]) * dy) / r
-        if v_n == 0.0:
-            continue
-        m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
-        c = 2.0 * zeta * math.sqrt(k * min(kscale[i], kscale[j]) / spacing * m_eff)
-        f = -c * v_n / r
-        fx[i] += f * dx
-        fy[i] += f * dy
-        fx[j] -= f * dx
-        fy[j] -= f * dy
+    n = x.size
+    xmin, xmax, ymin, ymax = x.min(), x.max(), y.min(), y.max()
+    keys = np.empty(n, dtype=np.int64)
+    if not ((xmax - xmin) / r_max < MAX_SPREAD and (ymax - ymin) / r_max < MAX_SPREAD):
+        return keys, -1
+    ncy = int((ymax - ymin) / r_max) + 3
+    for i in prange(n):
+        keys[i] = (int((x[i] - xmin) / r_max) + 1) * ncy + int((y[i] - ymin) / r_max) + 1
+    return keys, ncy
+
+
+@njit(cache=True, inline="always")
+def _bonded(i, j, bonds):
+    """Whether ``i`` and ``j`` share an intact bond."""
+    bond_i, bond_j, bond_rest, bond_alive, out_ptr, in_ptr, in_id = bonds
+    if j > i:
+        for m in range(out_ptr[i], out_ptr[i + 1]):
+            if bond_j[m] == j:
+                return bond_alive[m] != 0
+    else:
+        for s in range(in_ptr[i], in_ptr[i + 1]):
+            m = in_id[s]
+            if bond_i[m] == j:
+                return bond_alive[m] != 0
+    return False
+
+
+def _neighbour_counts(x, y, r_max, keys, ncy, order, skeys, bonds, nbr_ptr, nbr_j, fill):
+    """One pass over the blocks: count (``fill`` False) or write (True) each one's list."""
+    n = x.size
+    r2max = r_max * r_max
+    for i in prange(n):
+        key = keys[i]
+        count = 0
+        start = nbr_ptr[i]
+        for column in range(-1, 2):
+            base = key + column * ncy
+            lo = np.searchsorted(skeys, base - 1)
+            hi = np.searchsorted(skeys, base + 2)
+            for a in range(lo, hi):
+                j = order[a]
+                if j == i:
+                    continue
+                dx = x[i] - x[j]
+                dy = y[i] - y[j]
+                if dx * dx + dy * dy > r2max or _bonded(i, j, bonds):
+                    continue
+                if fill:
+                    nbr_j[start + count] = j
+                count += 1
+        if not fill:
+            nbr_ptr[i + 1] = count
+
+
+def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
+    """Per block, the other blocks closer than ``r_max`` that are not intact bonds: O(N log N).
+
+    Blocks are binned into square cells of side ``r_max`` and sorted by cell (stable); each
+    block scans its own and its 8 neighbour cells through binary search on the sorted keys.
+    Fills ``nbr_ptr`` and returns ``(nbr_j, count, ok)``: ``nbr_j`` is a new, larger array
+    when the list did not fit; ``ok`` is False (and nothing is written) when the blocks spread
+    over more than :data:`MAX_SPREAD` cells (the integration blew up).
+    """
+    n = x.size
+    nbr_ptr[0] = 0
+    if n < 2:
+        nbr_ptr[:] = 0
+        return nbr_j, 0, True
+    keys, ncy = _cell_keys(x, y, r_max)
+    if ncy < 0:
+        return nbr_j, 0, False
+    order = np.argsort(keys, kind="mergesort")
+    skeys = keys[order]
+    _neighbour_counts(x, y, r_max, keys, ncy, order, skeys, bonds, nbr_ptr, nbr_j, False)
+    for i in range(n):
+        nbr_ptr[i + 1] += nbr_ptr[i]
+    count = nbr_ptr[n]
+    if count > nbr_j.size:
+        nbr_j = np.empty(int(1.5 * count) + 16, dtype=np.int32)
+    _neighbour_counts(x, y, r_max, keys, ncy, order, skeys, bonds, nbr_ptr, nbr_j, True)
+    return nbr_j, count, True
+
+
+# ------------------------------------------------------------------ energy, loads, records
 
 
 @njit(cache=True)
-def potential_energy(
-    x, y, kscale, bond_i, bond_j, bond_rest, bond_alive, pair_i, pair_j, n_pairs, fparams
-):
+def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
     """Total pair energy: intact bonds about their rest length, other pairs in contact."""
+    bond_i, bond_j, bond_rest, bond_alive = bonds[0], bonds[1], bonds[2], bonds[3]
     spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
     if fparams[CONTACT_ATTRACTION] == 0.0:
@@ -487,11 +592,14 @@ def potential_energy(
             energy += pair_energy(
                 _norm(x[i] - x[j], y[i] - y[j]), bond_rest[m], k * min(kscale[i], kscale[j]), b
             )
-    for p in range(n_pairs):
-        i, j = pair_i[p], pair_j[p]
-        r = _norm(x[i] - x[j], y[i] - y[j])
-        if r <= r_cut:
-            energy += pair_energy(r, spacing, k * min(kscale[i], kscale[j]), b)
+    for i in range(x.size):
+        for s in range(nbr_ptr[i], nbr_ptr[i + 1]):
+            j = nbr_j[s]
+            if j < i:
+                continue
+            r = _norm(x[i] - x[j], y[i] - y[j])
+            if r <= r_cut:
+                energy += pair_energy(r, spacing, k * min(kscale[i], kscale[j]), b)
     return energy
 
 
@@ -508,25 +616,8 @@ def block_loads(clock, x, y, vx, vy, fx, fy, blocks, surf, geom, out_force, out_
 
 
 @njit(cache=True)
-def _write_record(
-    row,
-    step,
-    clock,
-    x,
-    y,
-    vx,
-    vy,
-    moving,
-    blocks,
-    counters,
-    energy,
-    rec_x,
-    rec_y,
-    rec_vx,
-    rec_vy,
-    rec_moving,
-    rec_scalar,
-):
+def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, records):
+    rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar = records
     kinetic = 0.0
     mx = 0.0
     my = 0.0
@@ -554,27 +645,26 @@ def _write_record(
     counters[2] = 0
 
 
+# ------------------------------------------------------------------ the quiescent skip
+
+
 @njit(cache=True)
 def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
     """Return the per-block constants of the skip's search.
 
-    They are the Lipschitz bound per step, |g_t|, g_n, mu_slow, |P| and c' (see
-    :func:`next_trigger_step`).
+    They are the margin's rate bound per step
+    (:func:`~landlab_mdslide.md.forces.margin_rate_bound`), |g_t|, g_n, the friction floor,
+    |P| and c' (see :func:`next_trigger_step`).
     """
-    ix, iy = _zone(x[i], y[i], geom, surf.shape[1], surf.shape[2])
-    g_t = _norm(surf[5, ix, iy], surf[6, ix, iy])
-    g_n = surf[7, ix, iy]
-    mu_dry, mu_wet = surf[0, ix, iy], surf[1, ix, iy]
-    lipschitz = (
-        blocks[WATER_RATE, i]
-        * (
-            g_t
-            + g_n
-            * (mu_dry + (mu_dry - mu_wet) * (blocks[MASS, i] / blocks[WATER_REF, i] + _INV_E))
-        )
-        * (1.0 + 1e-9)
+    ix, iy = _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
+    g_t = _norm(surf[ix, iy, G_X], surf[ix, iy, G_Y])
+    g_n = surf[ix, iy, G_NORMAL]
+    mu_dry, mu_wet = surf[ix, iy, MU_S], surf[ix, iy, MU_SLOW]
+    rate = margin_rate_bound(
+        blocks[WATER_RATE, i], blocks[MASS, i], blocks[WATER_REF, i], mu_dry, mu_wet, g_t, g_n
     )
-    return (lipschitz, g_t, g_n, mu_wet, _norm(fx[i], fy[i]), surf[4, ix, iy] * blocks[AREA, i])
+    mu_floor = friction_floor(mu_dry, mu_wet)
+    return rate, g_t, g_n, mu_floor, _norm(fx[i], fy[i]), surf[ix, iy, COHESION] * blocks[AREA, i]
 
 
 @njit(cache=True)
@@ -583,33 +673,34 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
 
     Used while every block is static: positions and pair forces are then frozen, so a block's
     stability margin ``|F_a| - (F_s + c')`` depends on its water only. The search advances
-    conservatively with a Lipschitz bound of the margin per step, ``L = dw (|g_t| + g_n
-    (mu_s + (mu_s - mu_slow)(m / w_ref + 1/e)))``, so it never steps over a crossing, and
-    decides with the very test the stepping uses (:func:`_loaded`), so both agree on the step.
-    Blocks are searched in the order of their first bound, and the search stops once that
-    bound passes the best step found. Returns ``step_end + 1`` when no block triggers.
+    conservatively with a bound of the margin's rise per step
+    (:func:`~landlab_mdslide.md.forces.margin_rate_bound`), so it never steps over a
+    crossing, and decides with the very test the stepping uses (:func:`_loaded`), so both
+    agree on the step. Blocks are searched in the order of their first bound, and the search
+    stops once that bound passes the best step found. Returns ``step_end + 1`` when no block
+    triggers.
     """
     geom = _geom_tuple(geom)
     n = x.size
     first = np.empty(n, dtype=np.int64)
     for i in range(n):  # a lower bound on each block's trigger step
-        lipschitz = _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom)[0]
+        rate = _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom)[0]
         w = _water(i, step + 1, clock, blocks)
         m_star, fa_x, fa_y, threshold, _ = _block_terms(
             i, w, x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
         )
         if _loaded(fa_x, fa_y, threshold):
             first[i] = step + 1
-        elif lipschitz == 0.0:
+        elif rate == 0.0:
             first[i] = step_end + 1
         else:
-            jump = max(_norm(fa_x, fa_y) - threshold, -1e300) / -lipschitz
+            jump = max(_norm(fa_x, fa_y) - threshold, -1e300) / -rate
             first[i] = step + 1 + int(min(max(jump, 0.0), float(step_end - step)))
     best = step_end + 1
     for i in np.argsort(first, kind="mergesort"):
         if first[i] >= best:
             break
-        lipschitz, g_t, g_n, mu_wet, p_mag, cohesion = _trigger_search_terms(
+        rate, g_t, g_n, mu_floor, p_mag, cohesion = _trigger_search_terms(
             i, x, y, fx, fy, blocks, surf, geom
         )
         k = first[i]
@@ -621,167 +712,176 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
             if _loaded(fa_x, fa_y, threshold):
                 best = k
                 break
-            if lipschitz == 0.0:
+            if rate == 0.0:
                 break
-            # the margin is bounded above by m*(|g_t| - g_n mu_wet) + |P| - c', which only
-            # falls with wetting when |g_t| <= g_n mu_wet: then a negative bound is final
-            if g_t <= g_n * mu_wet and m_star * (g_t - g_n * mu_wet) + p_mag - cohesion < 0.0:
+            # the margin is bounded above by m*(|g_t| - g_n mu_floor) + |P| - c', which only
+            # falls with wetting when |g_t| <= g_n mu_floor: then a negative bound is final
+            if g_t <= g_n * mu_floor and m_star * (g_t - g_n * mu_floor) + p_mag - cohesion < 0.0:
                 break
             margin = _norm(fa_x, fa_y) - threshold  # < 0 up to round-off: the jump's size
-            jump = max(-margin, 0.0) / lipschitz
+            jump = max(-margin, 0.0) / rate
             if jump >= best - k:
                 break
             k += max(1, int(jump))
     return best
 
 
-@njit(cache=True)
-def prime(
-    clock,
-    x,
-    y,
-    vx,
-    vy,
-    ax,
-    ay,
-    afr,
-    fx,
-    fy,
-    blocks,
-    surf,
-    geom,
-    bond_i,
-    bond_j,
-    bond_rest,
-    bond_alive,
-    pair_i,
-    pair_j,
-    nlist,
-    fparams,
-    info,
-):
-    """Compute the forces and accelerations of the current state (before the first step)."""
-    broken = pair_forces(
-        x,
-        y,
-        fx,
-        fy,
-        blocks[STIFFNESS_SCALE],
-        bond_i,
-        bond_j,
-        bond_rest,
-        bond_alive,
-        pair_i,
-        pair_j,
-        nlist[0],
-        fparams,
-        info,
-    )
-    if broken < 0:
-        info[0], info[1] = TOO_CLOSE, clock[0]
-        return TOO_CLOSE
-    if fparams[CONTACT_DAMPING] > 0.0:
-        pair_damping(
-            x,
-            y,
-            vx,
-            vy,
-            fx,
-            fy,
-            blocks[STIFFNESS_SCALE],
-            blocks[MASS],
-            bond_i,
-            bond_j,
-            bond_alive,
-            pair_i,
-            pair_j,
-            nlist[0],
-            fparams,
-        )
-    if broken > 0:
-        nlist[1] = 1
-    for i in range(x.size):
-        w = _water(i, clock[0], clock, blocks)
-        m_star, fa_x, fa_y, _, a_fric = _block_terms(
-            i, w, x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
-        )
-        ax[i] = fa_x / m_star
-        ay[i] = fa_y / m_star
-        afr[i] = a_fric
-    return OK
+# ------------------------------------------------------------------ the step's passes
 
 
-@njit(cache=True)
-def advance(
-    step_end,
-    clock,
-    x,
-    y,
-    vx,
-    vy,
-    ax,
-    ay,
-    afr,
-    fx,
-    fy,
-    vhx,
-    vhy,
-    moving,
-    trigger_step,
-    blocks,
-    surf,
-    geom,
-    bond_i,
-    bond_j,
-    bond_rest,
-    bond_alive,
-    bond_ptr,
-    bond_adj,
-    bond_adj_id,
-    pair_i,
-    pair_j,
-    nlist,
-    x_ref,
-    y_ref,
-    fparams,
-    counters,
-    record_every,
-    rec_x,
-    rec_y,
-    rec_vx,
-    rec_vy,
-    rec_moving,
-    rec_scalar,
-    quiescent_skip,
-    info,
-):
-    """Advance the blocks from ``clock[0]`` to ``step_end`` (velocity Verlet, stick/slip).
+def _edge_pass(moving, x, y, geom, nsx, nsy):
+    """Lowest moving block in or beyond a bounded surface's outermost ring (``n``: none)."""
+    n = x.size
+    first = n
+    for i in prange(n):
+        if moving[i] and _near_edge(x[i], y[i], geom, nsx, nsy):
+            first = min(first, i)
+    return first
 
-    One step, ``n -> n+1``:
 
-    1. half kick of moving blocks, ``v' = v + dt/2 a`` (:func:`_kick`: friction never
-       reverses a velocity); rebuild the Verlet list if a block would leave half the skin;
-    2. drift ``x += dt v'``;
-    3. pair forces at the new positions; bonds past their limit break;
-    4. per block, active force with the half-step velocity in the viscous term and the water
-       of step ``n+1``; a static block whose ``|F_a|`` reaches ``F_s + c'`` starts to move
-       (paper eq. "condition"), a moving one gets the second half kick and sticks again when
-       ``|v| < v_d`` while ``|F_a| < F_s + c'``.
+def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move):
+    """Pass 1: half kick and drift of every moving block (static ones: ``v' = 0``).
 
-    While every block is static and ``quiescent_skip`` is set, the clock jumps to the step
-    before the next trigger (:func:`next_trigger_step`), filling the records it passes with the
-    unchanged state. Returns a status code; on an error ``info`` says where.
+    Returns the longest move squared and the lowest block whose position is not finite
+    (``n``: none).
     """
+    n = x.size
     dt = fparams[DT]
     h = 0.5 * dt
     v_d = fparams[V_THRESHOLD]
-    half_skin2 = (0.5 * fparams[SKIN]) ** 2
+    longest2 = 0.0
+    bad = n
+    for i in prange(n):
+        if moving[i]:
+            ux, uy = _kick(vx[i], vy[i], ax[i], ay[i], afr[i], h, v_d)
+            x0, y0 = x[i], y[i]
+            if walls:
+                nx_, ny_, ux, uy = _drift_by_walls(x0, y0, ux, uy, dt, surf, geom, max_move)
+            else:
+                nx_ = x0 + dt * ux
+                ny_ = y0 + dt * uy
+            vhx[i] = ux
+            vhy[i] = uy
+            x[i] = nx_
+            y[i] = ny_
+            if math.isfinite(nx_) and math.isfinite(ny_):
+                longest2 = max(longest2, (nx_ - x0) ** 2 + (ny_ - y0) ** 2)
+            else:
+                bad = min(bad, i)
+        else:
+            vhx[i] = 0.0
+            vhy[i] = 0.0
+    return longest2, bad
+
+
+def _forces_and_update(
+    step, clock, recompute, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step,
+    blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls,
+):  # fmt: skip
+    """Pass 3: pair forces (when anything moved) and stick/slip of every block at ``step``.
+
+    Per block, the active force with the half-step velocity in the viscous term and the water
+    of ``step``; a static block whose ``|F_a|`` reaches ``F_s + c'`` starts to move (paper eq.
+    "condition"), a moving one gets the second half kick and sticks again when ``|v| < v_d``
+    while ``|F_a| < F_s + c'``. Returns ``(started, stopped, broken, close, bad)``: counts,
+    and the lowest block closer than ``min_distance`` to another, and the lowest with a
+    non-finite velocity (``n``: none).
+    """
+    n = x.size
+    h = 0.5 * fparams[DT]
+    v_d = fparams[V_THRESHOLD]
+    probe = 0.5 * fparams[SKIN]  # a wall this close takes the force pushing into it
+    law = _pair_terms(fparams)
+    kscale, mass = blocks[STIFFNESS_SCALE], blocks[MASS]
+    started = 0
+    stopped = 0
+    broken = 0
+    close = n
+    bad = n
+    for i in prange(n):
+        if recompute:
+            gx, gy, n_broken, j = _gather(
+                i, x, y, vhx, vhy, kscale, mass, bonds, nbr_ptr, nbr_j, law
+            )
+            fx[i] = gx
+            fy[i] = gy
+            broken += n_broken
+            if j >= 0:
+                close = min(close, i)
+                continue
+        w = _water(i, step, clock, blocks)
+        if not moving[i] and _surely_stable(i, w, x, y, fx, fy, blocks, surf, geom):
+            continue  # stays static; its a and a_fric are set when it triggers
+        if walls and _is_outlet(x[i], y[i], surf, geom):
+            if moving[i]:  # an outlet: the block has left the grid, it stops for good
+                vx[i] = 0.0
+                vy[i] = 0.0
+                moving[i] = 0
+                stopped += 1
+            continue
+        m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
+            i, w, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
+        )
+        if walls:
+            if fa_x != 0.0 and _is_wall(x[i] + math.copysign(probe, fa_x), y[i], surf, geom):
+                fa_x = 0.0
+            if fa_y != 0.0 and _is_wall(x[i], y[i] + math.copysign(probe, fa_y), surf, geom):
+                fa_y = 0.0
+        a_x = fa_x / m_star
+        a_y = fa_y / m_star
+        ax[i] = a_x
+        ay[i] = a_y
+        afr[i] = a_fric
+        loaded = _loaded(fa_x, fa_y, threshold)
+        if moving[i]:
+            nvx, nvy = _kick(vhx[i], vhy[i], a_x, a_y, a_fric, h, v_d)
+            if not loaded and nvx * nvx + nvy * nvy < v_d * v_d:
+                nvx, nvy = 0.0, 0.0
+                moving[i] = 0
+                stopped += 1
+        elif loaded:
+            moving[i] = 1
+            started += 1
+            if trigger_step[i] < 0:
+                trigger_step[i] = step
+            nvx, nvy = _kick(0.0, 0.0, a_x, a_y, a_fric, h, v_d)
+        else:
+            continue
+        vx[i] = nvx
+        vy[i] = nvy
+        if not (math.isfinite(nvx) and math.isfinite(nvy)):
+            bad = min(bad, i)
+    return started, stopped, broken, close, bad
+
+
+def advance(
+    step_end, clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, drift, fparams,
+    counters, record_every, records, quiescent_skip, info,
+):  # fmt: skip
+    """Advance the blocks from ``clock[0]`` to ``step_end`` (velocity Verlet, stick/slip).
+
+    ``state`` is ``(x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step)``;
+    ``records`` is ``(x, y, vx, vy, moving, scalars)``, one row per ``record_every`` steps.
+    One step, ``n -> n+1`` (see the module docstring for the passes):
+
+    1. ``v' = v + dt/2 a`` and ``x += dt v'`` (:func:`_kick_drift`);
+    2. the Verlet list, rebuilt when a block may have moved half the skin since it was built;
+    3. pair forces at the new positions, stick/slip and the second half kick
+       (:func:`_forces_and_update`); bonds past their limit break.
+
+    While every block is static and ``quiescent_skip`` is set, the clock jumps to the step
+    before the next trigger (:func:`next_trigger_step`), filling the records it passes with the
+    unchanged state. Returns ``(status, nbr_j)``: ``nbr_j`` is a larger array when the list
+    grew. On an error ``info`` says where.
+    """
+    x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step = state
+    half_skin = 0.5 * fparams[SKIN]
     r_list = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE) + fparams[SKIN]
     n = x.size
-    nsx, nsy = surf.shape[1], surf.shape[2]
+    nsx, nsy = surf.shape[0], surf.shape[1]
     geom = _geom_tuple(geom)
-    walls = surf[WALL].max() > 0.0  # walls (1) or outlets (2) somewhere
-    probe = 0.5 * fparams[SKIN]  # the farthest a block moves in one step
+    walls = surf[:, :, WALL].max() > 0.0  # walls (1) or outlets (2) somewhere
+    max_move = 0.5 * _zone_length(geom)
     damped = fparams[CONTACT_DAMPING] > 0.0
     while clock[0] < step_end:
         step = clock[0]
@@ -795,204 +895,169 @@ def advance(
                 first = step + 1 + (-(step + 1 - clock[2])) % record_every
                 if first <= target:
                     energy = potential_energy(
-                        x,
-                        y,
-                        blocks[STIFFNESS_SCALE],
-                        bond_i,
-                        bond_j,
-                        bond_rest,
-                        bond_alive,
-                        pair_i,
-                        pair_j,
-                        nlist[0],
-                        fparams,
+                        x, y, blocks[STIFFNESS_SCALE], bonds, nbr_ptr, nbr_j, fparams
                     )
                     for s in range(first, target + 1, record_every):
+                        row = (s - clock[2]) // record_every - 1
                         _write_record(
-                            (s - clock[2]) // record_every - 1,
-                            s,
-                            clock,
-                            x,
-                            y,
-                            vx,
-                            vy,
-                            moving,
-                            blocks,
-                            counters,
-                            energy,
-                            rec_x,
-                            rec_y,
-                            rec_vx,
-                            rec_vy,
-                            rec_moving,
-                            rec_scalar,
+                            row, s, clock, x, y, vx, vy, moving, blocks, counters, energy, records
                         )
                 clock[0] = target
                 if target >= step_end:
                     continue
                 step = target  # the next step is the trigger: take it without searching again
 
-        # 1. half kick, and the neighbour list for the positions it leads to
-        max_d2 = 0.0
-        for i in range(n):
-            if moving[i]:
-                if _near_edge(x[i], y[i], geom, nsx, nsy):  # nothing of this step done yet
-                    info[0], info[1], info[2], info[3] = AT_EDGE, step, i, -1
-                    return AT_EDGE
-                vhx[i], vhy[i] = _kick(vx[i], vy[i], ax[i], ay[i], afr[i], h, v_d)
-                dx = x[i] + dt * vhx[i] - x_ref[i]
-                dy = y[i] + dt * vhy[i] - y_ref[i]
-                max_d2 = max(max_d2, dx * dx + dy * dy)
-            else:
-                vhx[i] = 0.0
-                vhy[i] = 0.0
-        rebuilt = bool(nlist[1]) or max_d2 > half_skin2
-        if rebuilt:
-            n_pairs = find_pairs(
-                x, y, r_list, bond_ptr, bond_adj, bond_adj_id, bond_alive, pair_i, pair_j
-            )
-            if n_pairs > pair_i.size:
-                info[0], info[1], info[2] = PAIR_OVERFLOW, step, n_pairs
-                return PAIR_OVERFLOW
-            nlist[0] = n_pairs
-            nlist[1] = 0
-            x_ref[:] = x
-            y_ref[:] = y
-            for i in range(n):
-                if moving[i] and (dt * dt * (vhx[i] ** 2 + vhy[i] ** 2) > half_skin2):
-                    info[0], info[1], info[2], info[3] = STEP_TOO_LONG, step, i, -1
-                    return STEP_TOO_LONG
-
-        # 2. drift; a wall zone is never entered: the blocked velocity component is lost
+        # 1. kick and drift; nothing of this step is done when a block reaches the edge
         drifted = counters[0] > 0
-        for i in range(n):
-            if moving[i]:
-                if walls:
-                    _drift_by_walls(i, x, y, vhx, vhy, dt, surf, geom)
-                else:
-                    x[i] += dt * vhx[i]
-                    y[i] += dt * vhy[i]
-                if not (math.isfinite(x[i]) and math.isfinite(y[i])):
-                    info[0], info[1], info[2], info[3] = NOT_FINITE, step + 1, i, -1
-                    return NOT_FINITE
-
-        # 3. pair forces (unchanged, bit for bit, when nothing moved and the list is the same)
-        broken = 0
-        if drifted or rebuilt:
-            broken = pair_forces(
-                x,
-                y,
-                fx,
-                fy,
-                blocks[STIFFNESS_SCALE],
-                bond_i,
-                bond_j,
-                bond_rest,
-                bond_alive,
-                pair_i,
-                pair_j,
-                nlist[0],
-                fparams,
-                info,
+        if drifted:
+            if geom[G_BOUNDED] != 0.0:
+                edge = _edge_pass(moving, x, y, geom, nsx, nsy)
+                if edge < n:
+                    info[0], info[1], info[2], info[3] = AT_EDGE, step, edge, -1
+                    return AT_EDGE, nbr_j
+            longest2, bad = _kick_drift(
+                moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move
             )
-            if damped and broken >= 0:
-                pair_damping(
-                    x,
-                    y,
-                    vhx,
-                    vhy,
-                    fx,
-                    fy,
-                    blocks[STIFFNESS_SCALE],
-                    blocks[MASS],
-                    bond_i,
-                    bond_j,
-                    bond_alive,
-                    pair_i,
-                    pair_j,
-                    nlist[0],
-                    fparams,
-                )
-        if broken < 0:
-            info[0], info[1] = TOO_CLOSE, step + 1
-            return TOO_CLOSE
-        if broken > 0:
-            counters[3] += broken
-            nlist[1] = 1
+            if bad < n:
+                info[0], info[1], info[2], info[3] = NOT_FINITE, step + 1, bad, -1
+                return NOT_FINITE, nbr_j
+            drift[0] += math.sqrt(longest2)
+        elif nlist[1]:
+            vhx[:] = 0.0  # blocks that stopped last step keep no dashpot velocity
+            vhy[:] = 0.0
 
-        # 4. stick/slip and second half kick
+        # 2. the neighbour list, after the drift: any speed is fine
+        rebuilt = bool(nlist[1]) or drift[0] > half_skin
+        if rebuilt:
+            nbr_j, count, ok = _build_neighbours(x, y, r_list, bonds, nbr_ptr, nbr_j)
+            if not ok:
+                info[0], info[1], info[2], info[3] = TOO_SPREAD, step + 1, -1, -1
+                return TOO_SPREAD, nbr_j
+            nlist[0] = count
+            nlist[1] = 0
+            drift[0] = 0.0
+
+        # 3. pair forces (unchanged, bit for bit, when nothing moved and the list is the same),
+        # stick/slip and the second half kick
         step += 1
         clock[0] = step
-        for i in range(n):
-            w = _water(i, step, clock, blocks)
-            if not moving[i] and _surely_stable(i, w, x, y, fx, fy, blocks, surf, geom):
-                continue  # stays static; its a and a_fric are set when it triggers
-            if walls and _is_outlet(x[i], y[i], surf, geom):
-                if moving[i]:  # an outlet: the block has left the grid, it stops for good
-                    _stop(i, vx, vy, moving, counters, nlist, damped)
-                continue
-            m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
-                i, w, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
-            )
-            if walls:  # a wall within a step's reach takes the force pushing into it
-                if fa_x != 0.0 and _is_wall(x[i] + math.copysign(probe, fa_x), y[i], surf, geom):
-                    fa_x = 0.0
-                if fa_y != 0.0 and _is_wall(x[i], y[i] + math.copysign(probe, fa_y), surf, geom):
-                    fa_y = 0.0
-            ax[i] = fa_x / m_star
-            ay[i] = fa_y / m_star
-            afr[i] = a_fric
-            loaded = _loaded(fa_x, fa_y, threshold)
-            if moving[i]:
-                nvx, nvy = _kick(vhx[i], vhy[i], ax[i], ay[i], a_fric, h, v_d)
-                if not loaded and nvx * nvx + nvy * nvy < v_d * v_d:
-                    _stop(i, vx, vy, moving, counters, nlist, damped)
-                else:
-                    vx[i] = nvx
-                    vy[i] = nvy
-            elif loaded:
-                moving[i] = 1
-                counters[0] += 1
-                counters[1] += 1
-                if trigger_step[i] < 0:
-                    trigger_step[i] = step
-                vx[i], vy[i] = _kick(0.0, 0.0, ax[i], ay[i], a_fric, h, v_d)
-            if not (math.isfinite(vx[i]) and math.isfinite(vy[i])):
-                info[0], info[1], info[2], info[3] = NOT_FINITE, step, i, -1
-                return NOT_FINITE
+        started, stopped, broken, close, bad = _forces_and_update(
+            step, clock, drifted or rebuilt, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy,
+            moving, trigger_step, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls,
+        )  # fmt: skip
+        if broken > 0:
+            settle_breaks(bonds[3])
+            counters[3] += broken
+            nlist[1] = 1
+        if close < n:
+            info[0], info[1], info[2] = TOO_CLOSE, step, close
+            info[3] = _close_partner(close, x, y, bonds, nbr_ptr, nbr_j, fparams)
+            return TOO_CLOSE, nbr_j
+        if bad < n:
+            info[0], info[1], info[2], info[3] = NOT_FINITE, step, bad, -1
+            return NOT_FINITE, nbr_j
+        counters[0] += started - stopped
+        counters[1] += started
+        counters[2] += stopped
+        if damped and stopped > 0 and counters[0] == 0:
+            nlist[1] = 1  # drop the dashpots before a quiet spell freezes the forces
 
         if (step - clock[2]) % record_every == 0:
             energy = potential_energy(
-                x,
-                y,
-                blocks[STIFFNESS_SCALE],
-                bond_i,
-                bond_j,
-                bond_rest,
-                bond_alive,
-                pair_i,
-                pair_j,
-                nlist[0],
-                fparams,
+                x, y, blocks[STIFFNESS_SCALE], bonds, nbr_ptr, nbr_j, fparams
             )
+            row = (step - clock[2]) // record_every - 1
             _write_record(
-                (step - clock[2]) // record_every - 1,
-                step,
-                clock,
-                x,
-                y,
-                vx,
-                vy,
-                moving,
-                blocks,
-                counters,
-                energy,
-                rec_x,
-                rec_y,
-                rec_vx,
-                rec_vy,
-                rec_moving,
-                rec_scalar,
+                row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, records
             )
     info[0] = OK
+    return OK, nbr_j
+
+
+@njit(cache=True)
+def _close_partner(i, x, y, bonds, nbr_ptr, nbr_j, fparams):
+    """Return the block that came closer than ``min_distance`` to block ``i`` (-1: none)."""
+    bond_i, bond_j, bond_alive, out_ptr, in_ptr, in_id = (
+        bonds[0], bonds[1], bonds[3], bonds[4], bonds[5], bonds[6]
+    )  # fmt: skip
+    r_min = fparams[MIN_DISTANCE]
+    for s in range(out_ptr[i], out_ptr[i + 1]):
+        if bond_alive[s] and _norm(x[i] - x[bond_j[s]], y[i] - y[bond_j[s]]) < r_min:
+            return bond_j[s]
+    for s in range(in_ptr[i], in_ptr[i + 1]):
+        j = bond_i[in_id[s]]
+        if bond_alive[in_id[s]] and _norm(x[i] - x[j], y[i] - y[j]) < r_min:
+            return j
+    for s in range(nbr_ptr[i], nbr_ptr[i + 1]):
+        j = nbr_j[s]
+        if _norm(x[i] - x[j], y[i] - y[j]) < r_min:
+            return j
+    return -1
+
+
+@njit(cache=True)
+def prime(clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, fparams, counters, info):
+    """Compute the forces and accelerations of the current state (before the first step).
+
+    Bonds stretched past their limit break here, and are counted.
+    """
+    x, y, vx, vy, ax, ay, afr, fx, fy = state[:9]
+    broken = pair_forces(
+        x,
+        y,
+        vx,
+        vy,
+        fx,
+        fy,
+        blocks[STIFFNESS_SCALE],
+        blocks[MASS],
+        bonds,
+        nbr_ptr,
+        nbr_j,
+        fparams,
+        info,
+    )
+    if broken < 0:
+        info[0], info[1] = TOO_CLOSE, clock[0]
+        return TOO_CLOSE
+    if broken > 0:
+        nlist[1] = 1
+        counters[3] += broken
+    geom = _geom_tuple(geom)
+    for i in range(x.size):
+        w = _water(i, clock[0], clock, blocks)
+        m_star, fa_x, fa_y, _, a_fric = _block_terms(
+            i, w, x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
+        )
+        ax[i] = fa_x / m_star
+        ay[i] = fa_y / m_star
+        afr[i] = a_fric
     return OK
+
+
+# ------------------------------------------------------------------ serial and parallel builds
+
+
+def _compile(py_func, namespace, suffix, parallel):
+    """``py_func`` compiled under its own name, resolving globals in ``namespace``."""
+    name = f"{py_func.__name__.lstrip('_')}_{suffix}"
+    func = FunctionType(py_func.__code__, namespace, name, py_func.__defaults__)
+    func.__qualname__ = name
+    func.__doc__ = py_func.__doc__
+    return njit(cache=True, parallel=parallel)(func)
+
+
+_PASSES = (_cell_keys, _neighbour_counts, _edge_pass, _kick_drift, _forces_and_update)
+
+
+def _build(suffix, parallel):
+    """Compile the step's passes, with ``prange`` parallel or not, and the drivers over them."""
+    namespace = dict(globals())  # the drivers find the passes of this build by their names
+    for py_func in _PASSES:
+        namespace[py_func.__name__] = _compile(py_func, namespace, suffix, parallel)
+    namespace["_build_neighbours"] = _compile(_build_neighbours, namespace, suffix, False)
+    return _compile(advance, namespace, suffix, False), namespace["_build_neighbours"]
+
+
+advance_serial, build_neighbours = _build("serial", False)
+advance_parallel, build_neighbours_parallel = _build("parallel", True)

@@ -1,4 +1,4 @@
-"""Scalar force laws of the block model: the 2-1 pair law and the wet-friction decay.
+"""Force laws of the block model: the 2-1 pair law and the wet-friction decay.
 
 Each law is a compiled scalar function of plain numbers, usable from Python (for tests and
 plots) and inlined into the kernels of :mod:`landlab_mdslide.md._kernels`.
@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 
@@ -72,6 +73,21 @@ def pair_energy(r, rest, stiffness, exponent):
     )
 
 
+_INV_E = math.exp(-1.0)
+
+
+@njit(cache=True)
+def wetting_decay(water, water_ref):
+    """The wetting factor ``e^(-w / w_ref)`` of paper eqs. 3 and 4 (1 dry, 0 soaked)."""
+    return np.exp(-water / water_ref)
+
+
+@njit(cache=True)
+def friction_at(mu_dry, mu_wet, decay):
+    """Friction at wetting factor ``decay``: ``mu_dry decay + mu_wet (1 - decay)``."""
+    return mu_wet + (mu_dry - mu_wet) * decay
+
+
 @njit(cache=True)
 def wet_friction(mu_dry, mu_wet, water, water_ref):
     """Friction coefficient of a block that has absorbed ``water``.
@@ -81,6 +97,12 @@ def wet_friction(mu_dry, mu_wet, water, water_ref):
     ``mu = mu_dry e^(-w/w_ref) + mu_wet (1 - e^(-w/w_ref))``, which is the paper's
     ``e^(-w0 t)`` clock under its uniform rain (``w = t dw/dt``, ``w_ref = (dw/dt) / w0``).
 
+    This is the one place the wetting law lives: the kernels (through
+    :func:`wetting_decay` and :func:`friction_at`, which share the exponential between the
+    static and the dynamic coefficient), the grid's factor of safety and the analytic
+    triggering time all call it, and :func:`friction_floor` and :func:`margin_rate_bound`
+    below are the two facts about it that the quiescent skip relies on. Scalars or arrays.
+
     Examples
     --------
     >>> wet_friction(0.8, 0.5, 0.0, 1.0)
@@ -88,5 +110,42 @@ def wet_friction(mu_dry, mu_wet, water, water_ref):
     >>> wet_friction(0.8, 0.5, 1e9, 1.0)
     0.5
     """
-    decay = math.exp(-water / water_ref)
-    return mu_wet + (mu_dry - mu_wet) * decay
+    return friction_at(mu_dry, mu_wet, wetting_decay(water, water_ref))
+
+
+@njit(cache=True)
+def friction_floor(mu_dry, mu_wet):
+    """The least value :func:`wet_friction` takes at any wetting (``mu_wet <= mu_dry``).
+
+    A static block whose active force is below the threshold with this friction holds
+    whatever its water (the kernels' cheap test, no exponential).
+
+    Examples
+    --------
+    >>> friction_floor(0.8, 0.5)
+    0.5
+    """
+    return min(mu_dry, mu_wet)
+
+
+@njit(cache=True)
+def margin_rate_bound(water_rate, mass, water_ref, mu_dry, mu_wet, g_t, g_n):
+    """Upper bound of how fast a static block's margin ``|F_a| - (F_s + c')`` rises per step.
+
+    With ``m* = m + w`` and ``F_s = m* g_n mu(w)`` (:func:`wet_friction`), ``d|F_a|/dw <=
+    |g_t|`` and ``-dF_s/dw = -g_n (mu + m* mu')`` with ``mu' = -(mu_dry - mu_wet) e^(-w /
+    w_ref) / w_ref``. The largest of ``m* e^(-w / w_ref) / w_ref`` over ``w >= 0`` is at most
+    ``m / w_ref + 1/e``, so the margin rises by at most ``dw (|g_t| + g_n (mu_dry + (mu_dry -
+    mu_wet)(m / w_ref + 1/e)))`` per step of ``dw`` water (with a relative margin of 1e-9 for
+    round-off). The quiescent skip jumps by this bound and never steps over a trigger.
+    Specific to this law: change :func:`wet_friction`, change this.
+
+    Examples
+    --------
+    >>> margin_rate_bound(0.0, 1.0, 1.0, 0.8, 0.5, 0.5, 0.8)  # no rain: the margin is frozen
+    0.0
+    """
+    spread = mu_dry - mu_wet
+    return (
+        water_rate * (g_t + g_n * (mu_dry + spread * (mass / water_ref + _INV_E))) * (1.0 + 1e-9)
+    )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import sys
 
+import numba
 import numpy as np
 import xarray as xr
 from tqdm.auto import tqdm
@@ -80,7 +81,17 @@ class BlockModel:
         Pairs closer than this at construction are bonded (default ``params.cutoff``).
     contact_damping : float
         Damping ratio ``zeta`` of a normal dashpot on bonds and pressed contacts (default 0,
-        the paper's undamped law; see :func:`~landlab_mdslide.md._kernels.pair_damping`).
+        the paper's undamped law; see :func:`~landlab_mdslide.md._kernels._dashpot`).
+    threads : int, optional
+        Threads for models of at least :data:`PARALLEL_MIN_BLOCKS` blocks (default: numba's
+        thread count, ``NUMBA_NUM_THREADS``). The result is the same to the bit for any
+        thread count: each block sums its own pair forces in a fixed order.
+
+    Raises
+    ------
+    ValueError
+        On invalid block input, or when ``params.dt`` is beyond the stability limit of the
+        bonds (:meth:`stable_dt`).
 
     Examples
     --------
@@ -119,6 +130,7 @@ class BlockModel:
         dynamic_friction=None,
         bond_range=None,
         contact_damping=0.0,
+        threads=None,
     ):
         if not isinstance(params, Parameters):
             raise ValueError(f"params must be a Parameters instance, got {type(params)!r}")
@@ -202,35 +214,18 @@ class BlockModel:
         self._trigger_step = np.where(self.moving_flags, 0, -1).astype(np.int64)
         self._counters = np.array([self.moving_flags.sum(), 0, 0, 0], dtype=np.int64)
         self._make_bonds(params.cutoff if bond_range is None else float(bond_range))
-        self._pairs = (np.empty(4 * n + 16, np.int64), np.empty(4 * n + 16, np.int64))
+        self.threads = _threads(threads)
+        self._nbr_ptr = np.zeros(n + 1, np.int32)
+        self._nbr_j = np.empty(n + 16, np.int32)
         self._nlist = np.zeros(2, dtype=np.int64)
-        self._x_ref, self._y_ref = x.copy(), y.copy()
+        self._drift = np.zeros(1)
+        self._check_stability()
         self._rebuild_pairs()
         self._ax, self._ay, self._afr = np.zeros(n), np.zeros(n), np.zeros(n)
         self._fx, self._fy = np.zeros(n), np.zeros(n)
         self._vhx, self._vhy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
-        status = K.prime(
-            self._clock,
-            x,
-            y,
-            self.vx,
-            self.vy,
-            self._ax,
-            self._ay,
-            self._afr,
-            self._fx,
-            self._fy,
-            self._blocks,
-            surface.layers,
-            surface.geometry,
-            *self._bonds[:4],
-            *self._pairs,
-            self._nlist,
-            self._fparams,
-            self._info,
-        )
-        self._raise_on(status)
+        self._prime()
         self._nlist[1] = 0  # list and forces are fresh: nothing pending
 
     @classmethod
@@ -334,9 +329,9 @@ class BlockModel:
                 self.x,
                 self.y,
                 self._blocks[K.STIFFNESS_SCALE],
-                *self._bonds[:4],
-                *self._pairs,
-                self._nlist[0],
+                self._bonds,
+                self._nbr_ptr,
+                self._nbr_j,
                 self._fparams,
             )
         )
@@ -364,7 +359,7 @@ class BlockModel:
             self._fx,
             self._fy,
             self._blocks,
-            self.surface.layers,
+            self.surface.zones,
             self.surface.geometry,
             force,
             threshold,
@@ -392,8 +387,9 @@ class BlockModel:
         "_counters",
         "_fparams",
         "_nlist",
-        "_x_ref",
-        "_y_ref",
+        "_drift",
+        "_nbr_ptr",
+        "_nbr_j",
     )
 
     def state(self) -> xr.Dataset:
@@ -413,12 +409,8 @@ class BlockModel:
             name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name).copy())
             for name in self._STATE_ARRAYS
         }
-        for k, name in enumerate(
-            ("bond_i", "bond_j", "bond_rest", "bond_alive", "bond_ptr", "bond_adj", "bond_adj_id")
-        ):
-            data[name] = (f"{name}_dim", self._bonds[k].copy())
-        data["pair_i"] = ("pair", self._pairs[0].copy())
-        data["pair_j"] = ("pair", self._pairs[1].copy())
+        for k, name in enumerate(_BOND_NAMES):  # the rest of the bond tables follows
+            data[name] = ("bond", self._bonds[k].copy())
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
         attrs = {
             **self.params.to_attrs(),
@@ -457,31 +449,26 @@ class BlockModel:
         )
         self.edge_reached = False
         for name in cls._STATE_ARRAYS:
-            setattr(self, name, np.array(state[name.lstrip("_")].values, order="C"))
+            if name.lstrip("_") in state:  # files of 0.4 and before: no neighbour list
+                setattr(self, name, np.array(state[name.lstrip("_")].values, order="C"))
+        if "nbr_j" not in state:
+            self._drift, self._nlist = np.zeros(1), np.zeros(2, np.int64)
+            self._nbr_ptr = np.zeros(self.x.size + 1, np.int32)
+            self._nbr_j = np.empty(self.x.size + 16, np.int32)
         if self._fparams.size < K.N_FPARAMS:  # saved before the bond rule had its slot
             self._fparams = np.concatenate(
                 [self._fparams, np.zeros(K.N_FPARAMS - self._fparams.size)]
             )
             self._fparams[K.BOND_RULE] = BOND_RULES.index(self.params.bond_rule)
-        self._bonds = tuple(
-            np.array(state[name].values, order="C")
-            for name in (
-                "bond_i",
-                "bond_j",
-                "bond_rest",
-                "bond_alive",
-                "bond_ptr",
-                "bond_adj",
-                "bond_adj_id",
-            )
+        self._bonds = _bond_arrays(
+            *(np.array(state[name].values) for name in _BOND_NAMES), self.x.size
         )
-        self._pairs = (
-            np.array(state["pair_i"].values, order="C"),
-            np.array(state["pair_j"].values, order="C"),
-        )
+        self.threads = _threads(None)
         n = self.x.size
         self._vhx, self._vhy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
+        if "nbr_j" not in state:
+            self._rebuild_pairs()
         return self
 
     # -------------------------------------------------------------------- run
@@ -560,7 +547,7 @@ class BlockModel:
             self._fx,
             self._fy,
             self._blocks,
-            self.surface.layers,
+            self.surface.zones,
             self.surface.geometry,
         )
         return int(min(first - 1 - self.step, n_max))
@@ -610,8 +597,30 @@ class BlockModel:
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[keep]))
         self._blocks = np.ascontiguousarray(self._blocks[:, keep])
         self._counters[0] = int(self.moving_flags.sum())
-        self._x_ref, self._y_ref = self.x.copy(), self.y.copy()
+        self._nbr_ptr = np.zeros(self.n_blocks + 1, np.int32)
         self._rebuild_pairs()
+
+    def set_positions(self, x, y) -> None:
+        """Move the blocks to ``(x, y)`` now and recompute the pair forces there.
+
+        Velocities and water are kept; a bond stretched past its limit breaks now (and counts
+        in :attr:`n_broken`). The public way to pose a configuration (tests, initial
+        conditions).
+
+        Examples
+        --------
+        >>> model = BlockModel([0.0, 1.0], [0.0, 0.0], [1.0, 1.0], Parameters())
+        >>> model.set_positions([0.0, 1.2], [0.0, 0.0])  # the bond stretched: attraction
+        >>> fx, _ = model.pair_force_vectors
+        >>> bool(fx[0] > 0.0 > fx[1])
+        True
+        """
+        x = _block_array("x", x, self.n_blocks)
+        y = _block_array("y", y, self.n_blocks)
+        self.x[:] = x
+        self.y[:] = y
+        self._rebuild_pairs()
+        self._prime()
 
     def replace_surface(self, surface) -> None:
         """Stand the blocks on ``surface`` from now on (a larger window of the same ground)."""
@@ -635,49 +644,43 @@ class BlockModel:
         if progress is None:
             progress = sys.stderr.isatty() and n_steps * n > 10**8
         chunk = n_steps if not progress else max(min(record_every, n_steps), n_steps // 100)
+        rows = tuple(records[name] for name in ("x", "y", "vx", "vy", "moving", "scalars"))
+        kernel = K.advance_serial
+        threads = numba.get_num_threads()
+        if self.threads > 1 and n >= PARALLEL_MIN_BLOCKS:
+            kernel = K.advance_parallel
+            numba.set_num_threads(self.threads)
+        try:
+            self._run_chunks(kernel, rows, end, chunk, record_every, n_rec, progress, n_steps)
+        finally:
+            numba.set_num_threads(threads)
+        return records
+
+    def _run_chunks(self, kernel, rows, end, chunk, record_every, n_rec, progress, n_steps):
         with tqdm(total=n_steps, disable=not progress, desc="block model", unit="step") as bar:
             while self.step < end:
                 target = min(end, self.step + chunk)
                 before = self.step
-                status = K.advance(
+                status, self._nbr_j = kernel(
                     target,
                     self._clock,
-                    self.x,
-                    self.y,
-                    self.vx,
-                    self.vy,
-                    self._ax,
-                    self._ay,
-                    self._afr,
-                    self._fx,
-                    self._fy,
-                    self._vhx,
-                    self._vhy,
-                    self.moving_flags,
-                    self._trigger_step,
+                    self._state(),
                     self._blocks,
-                    self.surface.layers,
+                    self.surface.zones,
                     self.surface.geometry,
-                    *self._bonds,
-                    *self._pairs,
+                    self._bonds,
+                    self._nbr_ptr,
+                    self._nbr_j,
                     self._nlist,
-                    self._x_ref,
-                    self._y_ref,
+                    self._drift,
                     self._fparams,
                     self._counters,
                     record_every,
-                    records["x"],
-                    records["y"],
-                    records["vx"],
-                    records["vy"],
-                    records["moving"],
-                    records["scalars"],
+                    rows,
                     self.quiescent_skip,
                     self._info,
                 )
-                if status == K.PAIR_OVERFLOW:
-                    self._grow_pairs(int(self._info[2]))
-                elif status == K.AT_EDGE:
+                if status == K.AT_EDGE:
                     self.edge_reached = True
                     if n_rec:
                         raise RuntimeError(
@@ -687,10 +690,8 @@ class BlockModel:
                         )
                     bar.update(self.step - before)
                     break
-                else:
-                    self._raise_on(status)
+                self._raise_on(status)
                 bar.update(self.step - before)
-        return records
 
     # -------------------------------------------------------------- internals
 
@@ -795,15 +796,32 @@ class BlockModel:
         self._counters[0] = int(self.moving_flags.sum())
         for name in ("_ax", "_ay", "_afr", "_fx", "_fy", "_vhx", "_vhy"):
             setattr(self, name, np.concatenate([getattr(self, name), zeros]))
-        self._x_ref, self._y_ref = self.x.copy(), self.y.copy()
-        if self._pairs[0].size < 4 * self.n_blocks + 16:
-            self._pairs = (
-                np.empty(4 * self.n_blocks + 16, np.int64),
-                np.empty(4 * self.n_blocks + 16, np.int64),
-            )
+        self._nbr_ptr = np.zeros(self.n_blocks + 1, np.int32)
+        self._check_stability()
         self._rebuild_pairs()
+        self._prime()
+
+    def _prime(self):
+        """Compute the forces and accelerations of the current state, before the next step."""
         status = K.prime(
             self._clock,
+            self._state(),
+            self._blocks,
+            self.surface.zones,
+            self.surface.geometry,
+            self._bonds,
+            self._nbr_ptr,
+            self._nbr_j,
+            self._nlist,
+            self._fparams,
+            self._counters,
+            self._info,
+        )
+        self._raise_on(status)
+
+    def _state(self):
+        """Return the per-block arrays the kernels update, in their order."""
+        return (
             self.x,
             self.y,
             self.vx,
@@ -813,36 +831,67 @@ class BlockModel:
             self._afr,
             self._fx,
             self._fy,
-            self._blocks,
-            self.surface.layers,
-            self.surface.geometry,
-            *self._bonds[:4],
-            *self._pairs,
-            self._nlist,
-            self._fparams,
-            self._info,
+            self._vhx,
+            self._vhy,
+            self.moving_flags,
+            self._trigger_step,
         )
-        self._raise_on(status)
 
     def _rebuild_pairs(self):
-        r_list = self.params.cutoff * (1.0 + CUTOFF_TOLERANCE) + self._fparams[K.SKIN]
-        ptr, adj, adj_id, alive = *self._bonds[4:7], self._bonds[3]
-        while (
-            count := K.find_pairs(self.x, self.y, r_list, ptr, adj, adj_id, alive, *self._pairs)
-        ) > self._pairs[0].size:
-            self._grow_pairs(count, rebuild=False)
-        # pending: the kernel rebuilds again and recomputes the pair forces at its next step
-        # (same list, so the same bits), in case the positions were changed from outside
-        self._nlist[:] = (count, 1)
-        self._x_ref[:] = self.x
-        self._y_ref[:] = self.y
+        """Build the neighbour list now; the kernel rebuilds it again at its next step.
 
-    def _grow_pairs(self, needed, rebuild=True):
-        size = max(int(1.5 * needed) + 16, 2 * self._pairs[0].size)
-        self._pairs = (np.empty(size, np.int64), np.empty(size, np.int64))
-        self._nlist[1] = 1
-        if rebuild:
-            self._rebuild_pairs()
+        The rebuild there (same positions, so the same list) recomputes the pair forces, in
+        case the positions were changed from outside.
+        """
+        r_list = self.params.cutoff * (1.0 + CUTOFF_TOLERANCE) + self._fparams[K.SKIN]
+        self._nbr_j, count, ok = K.build_neighbours(
+            self.x, self.y, r_list, self._bonds, self._nbr_ptr, self._nbr_j
+        )
+        if not ok:
+            raise ValueError(
+                "the blocks spread over more than "
+                f"{K.MAX_SPREAD:.0e} cutoffs: positions are not usable"
+            )
+        self._nlist[:] = (count, 1)
+        self._drift[0] = 0.0
+
+    def stable_dt(self) -> float:
+        """Return the largest step the bonds allow: ``2 / omega_max`` (velocity Verlet).
+
+        ``omega_max^2 <= 2 max_i sum_j k_ij / m_i`` bounds the fastest vibration of the bonded
+        blocks, with ``k_ij = b k s_ij / R_ij`` a bond's linear stiffness at rest (the 2-1 law's
+        slope there, ``s_ij`` its stiffness scale) and ``m_i`` the dry mass (water only makes
+        a block heavier). The bound holds for any masses and geometry (it is the Rayleigh
+        quotient's, with ``(|u_i| + |u_j|)^2 <= 2 (u_i^2 + u_j^2)``); a step above it lets a
+        bond's vibration grow. Contacts made later stiffen the pile further; a blow-up then
+        still stops the run with an error.
+
+        Examples
+        --------
+        >>> model = BlockModel.lattice(4, 4, Parameters(mass_sd=0.0))
+        >>> round(model.stable_dt(), 4)  # 8 bonds of k = 4, masses 1: 2 / sqrt(2 * 27.3)
+        0.2706
+        """
+        bi, bj, rest = self._bonds[0], self._bonds[1], self._bonds[2]
+        p = self.params
+        scale = np.minimum(
+            self._blocks[K.STIFFNESS_SCALE][bi], self._blocks[K.STIFFNESS_SCALE][bj]
+        )
+        k_lin = p.exponent * p.stiffness * scale / rest
+        total = np.bincount(bi, k_lin, self.n_blocks) + np.bincount(bj, k_lin, self.n_blocks)
+        omega2 = 2.0 * float(np.max(total / self._blocks[K.MASS], initial=0.0))
+        return math.inf if omega2 == 0.0 else 2.0 / math.sqrt(omega2)
+
+    def _check_stability(self):
+        limit = self.stable_dt()
+        if not self.params.dt < limit:
+            p = self.params
+            raise ValueError(
+                f"Parameters.dt = {p.dt!r} is beyond the stability limit {limit:.3g} of the "
+                f"bonds (stiffness = {p.stiffness!r}, exponent = {p.exponent!r}, lightest "
+                f"block {float(self._blocks[K.MASS].min()):.3g}): the integration would blow "
+                f"up; use dt < {limit:.3g}, or a lower stiffness"
+            )
 
     def _raise_on(self, status):
         if status == K.OK:
@@ -859,15 +908,33 @@ class BlockModel:
                 f"block {i} has a non-finite position or velocity at step {step} (t = {t:g});"
                 " reduce dt or stiffness"
             )
-        if status == K.STEP_TOO_LONG:
-            raise RuntimeError(
-                f"block {i} moved more than half the neighbour-list skin in one step at step "
-                f"{step} (t = {t:g}); reduce dt"
+        if status == K.TOO_SPREAD:
+            raise FloatingPointError(
+                f"the blocks spread over more than {K.MAX_SPREAD:.0e} cutoffs at step {step} "
+                f"(t = {t:g}): the integration blew up; reduce dt or stiffness"
             )
         raise RuntimeError(f"block-model kernel returned unknown status {status}")
 
 
-_BOOKKEEPING = ("_clock", "_counters", "_fparams", "_nlist")
+_BOOKKEEPING = ("_clock", "_counters", "_fparams", "_nlist", "_drift", "_nbr_ptr", "_nbr_j")
+_BOND_NAMES = ("bond_i", "bond_j", "bond_rest", "bond_alive")
+#: Models with at least this many blocks run their passes on several threads.
+PARALLEL_MIN_BLOCKS = 20_000
+
+
+def _threads(threads):
+    """Return the validated thread count (default: numba's)."""
+    if threads is None:
+        return numba.get_num_threads()
+    if (
+        isinstance(threads, bool)
+        or int(threads) != threads
+        or not 1 <= threads <= numba.config.NUMBA_NUM_THREADS
+    ):
+        raise ValueError(
+            f"threads must be an integer in [1, {numba.config.NUMBA_NUM_THREADS}], got {threads!r}"
+        )
+    return int(threads)
 
 
 def _dims(name, arr):
@@ -917,43 +984,47 @@ def _dynamic_friction(dynamic_friction, n):
 def _close_pairs(x, y, r_max):
     """Pairs ``(i < j)`` closer than ``r_max``, sorted by ``(i, j)``."""
     n = x.size
-    no_bonds = (
-        np.zeros(n + 1, np.int64),
-        np.empty(0, np.int64),
-        np.empty(0, np.int64),
-        np.empty(0, np.uint8),
+    no_bonds = _bond_arrays(np.empty(0), np.empty(0), np.empty(0), np.empty(0), n)
+    ptr = np.zeros(n + 1, np.int32)
+    nbr_j, count, ok = K.build_neighbours(
+        x, y, r_max, no_bonds, ptr, np.empty(8 * n + 16, np.int32)
     )
-    capacity = 8 * n + 16
-    while True:
-        bi, bj = np.empty(capacity, np.int64), np.empty(capacity, np.int64)
-        count = K.find_pairs(x, y, r_max, *no_bonds, bi, bj)
-        if count <= capacity:
-            break
-        capacity = count
-    bi, bj = np.minimum(bi[:count], bj[:count]), np.maximum(bi[:count], bj[:count])
+    if not ok:
+        raise ValueError(f"the blocks spread over more than {K.MAX_SPREAD:.0e} bond ranges")
+    bi = np.repeat(np.arange(n), np.diff(ptr))
+    bj = nbr_j[:count].astype(np.int64)
+    upper = bj > bi
+    bi, bj = bi[upper], bj[upper]
     order = np.lexsort((bj, bi))
     return bi[order], bj[order]
 
 
 def _bond_arrays(bi, bj, rest, alive, n):
-    """Build the kernels' bond arrays: the bonds and, per block, its bonded neighbours (CSR).
+    """Build the kernels' bond tables from bonds ``(i, j, rest, alive)`` among ``n`` blocks.
 
-    Returns ``(bond_i, bond_j, bond_rest, bond_alive, bond_ptr, bond_adj, bond_adj_id)``.
+    Returns ``(bond_i, bond_j, bond_rest, bond_alive, out_ptr, in_ptr, in_id)``: the bonds
+    with ``i < j`` sorted by ``(i, j)``, block ``i``'s bonds to higher blocks at
+    ``out_ptr[i]:out_ptr[i + 1]`` and the ids of its bonds to lower blocks at
+    ``in_id[in_ptr[i]:in_ptr[i + 1]]`` (see ``_kernels``).
     """
-    count = bi.size
-    ends = np.concatenate([bi, bj])
-    by_end = np.argsort(ends, kind="stable")
-    adj = np.concatenate([bj, bi])[by_end]
-    adj_id = np.concatenate([np.arange(count), np.arange(count)])[by_end]
-    ptr = np.searchsorted(ends[by_end], np.arange(n + 1)).astype(np.int64)
+    bi, bj = np.asarray(bi, np.int64), np.asarray(bj, np.int64)
+    lo, hi = np.minimum(bi, bj), np.maximum(bi, bj)
+    order = np.lexsort((hi, lo))
+    lo, hi = lo[order], hi[order]
+    rest = np.asarray(rest, np.float64)[order]
+    alive = np.asarray(alive, np.uint8)[order]
+    blocks = np.arange(n + 1)
+    out_ptr = np.searchsorted(lo, blocks).astype(np.int32)
+    by_upper = np.argsort(hi, kind="stable")
+    in_ptr = np.searchsorted(hi[by_upper], blocks).astype(np.int32)
     return (
-        bi.astype(np.int64),
-        bj.astype(np.int64),
-        rest.astype(np.float64),
-        alive.astype(np.uint8),
-        ptr,
-        adj.astype(np.int64),
-        adj_id.astype(np.int64),
+        lo.astype(np.int32),
+        hi.astype(np.int32),
+        np.ascontiguousarray(rest),
+        np.ascontiguousarray(alive),
+        out_ptr,
+        in_ptr,
+        by_upper.astype(np.int32),
     )
 
 

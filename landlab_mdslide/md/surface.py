@@ -12,7 +12,7 @@ a moving block leaves it, and the caller hands it a larger window.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -38,7 +38,9 @@ class Surface:
         downslope), normal gravity ``g_normal = g cos(alpha)`` (acceleration) and ``wall``
         (0: ground; 1: a wall, never entered; 2: an outlet, where a moving block stops for
         good). An ``(8, nx, ny)`` array is taken as
-        having no walls.
+        having no walls. A view of :attr:`zones`.
+    zones : ndarray of float64, shape (nx, ny, 9)
+        The same values zone-major (set from ``layers``): the form the kernels read.
     affine : tuple of 8 floats, optional
         ``(a0, ax, ay, b0, bx, by, off_x, off_y)``: zone ``(floor(a0 + ax x + ay y) - off_x,
         floor(b0 + bx x + by y) - off_y)`` holds point ``(x, y)``, instead of the axis-aligned
@@ -86,7 +88,9 @@ class Surface:
             if len(affine) != 8 or not all(np.isfinite(affine)):
                 raise ValueError(f"Surface.affine_map must be 8 finite numbers, got {affine!r}")
             object.__setattr__(self, "affine_map", affine)
-        object.__setattr__(self, "layers", layers)
+        # stored zone-major, (nx, ny, layer): a block's lookup reads one cache line, not nine
+        object.__setattr__(self, "zones", np.ascontiguousarray(np.moveaxis(layers, 0, -1)))
+        object.__setattr__(self, "layers", self.zones.transpose(2, 0, 1))
         object.__setattr__(self, "bounded", bool(self.bounded))
 
     @classmethod
@@ -102,6 +106,8 @@ class Surface:
         [[0, 1], [0, 2]]
         """
         return cls(x0=0.0, y0=0.0, cell=1.0, layers=layers, affine_map=affine_map, bounded=bounded)
+
+    zones: np.ndarray = field(init=False, repr=False, compare=False)
 
     @property
     def geometry(self) -> np.ndarray:
