@@ -54,7 +54,8 @@ STATIC = PAPER.replace(water_per_step=0.0)
 #: The sliding blocks' driving force per unit mass once wet (a few steps in): gravity minus
 #: dynamic friction, ``g (sin alpha - mu_dlow cos alpha)``; LAMMPS gets it as ``addforce``.
 NET_FORCE = SLIDING.g * (
-    math.sin(math.radians(SLIDING.slope_deg)) - SLIDING.mu_dlow * math.cos(math.radians(SLIDING.slope_deg))
+    math.sin(math.radians(SLIDING.slope_deg))
+    - SLIDING.mu_dlow * math.cos(math.radians(SLIDING.slope_deg))
 )
 
 
@@ -265,15 +266,19 @@ def main(argv=None):
             for threads in args.threads if n >= args.parallel_from else [1]:
                 row = time_run(params, n, steps, args.repeat, skip, threads)
                 if threads > 1:  # same bits as one thread
-                    one = next(r for r in rows if (r["case"], r["blocks"]) == (case, row["blocks"]))
+                    one = next(
+                        r for r in rows if (r["case"], r["blocks"]) == (case, row["blocks"])
+                    )
                     row["speedup"] = one["seconds"] / row["seconds"]
-                    row["same_bits_as_1_thread"] = bool(np.array_equal(one["final_x"], row["final_x"]))
+                    row["same_bits_as_1_thread"] = bool(
+                        np.array_equal(one["final_x"], row["final_x"])
+                    )
                 rows.append({"case": case, **row})
                 _print_row(case, row)
                 if threads > 1:
                     print(
-                        f"         {threads} threads: {row['speedup']:.2f}x one thread, same bits: "
-                        f"{row['same_bits_as_1_thread']}"
+                        f"         {threads} threads: {row['speedup']:.2f}x one thread, "
+                        f"same bits: {row['same_bits_as_1_thread']}"
                     )
     for n in args.sizes:
         if n < 10**4 or n > 10**5:
@@ -285,7 +290,11 @@ def main(argv=None):
             break
         rows.append({"case": "lammps", **row})
         _print_row("lammps", row)
-        ours = next(r for r in rows if (r["case"], r["blocks"], r["threads"]) == ("sliding", row["blocks"], 1))
+        ours = next(
+            r
+            for r in rows
+            if (r["case"], r["blocks"], r["threads"]) == ("sliding", row["blocks"], 1)
+        )
         row["sliding_over_lammps"] = ours["particle_steps_per_s"] / row["particle_steps_per_s"]
         print(f"         sliding, one thread, over LAMMPS: {row['sliding_over_lammps']:.2f}x")
     for row in rows:

@@ -125,7 +125,8 @@ def test_contacts_are_found_whatever_the_speed(free_params):
         p,
         vx=np.r_[np.full(12, 45.0), np.full(12, -45.0)],
     )
-    bonds = dict(zip(zip(*(b.tolist() for b in model._bonds[:2])), model._bonds[2].tolist()))
+    bi, bj, rest = (b.tolist() for b in model._bonds[:3])
+    bonds = dict(zip(zip(bi, bj, strict=True), rest, strict=True))
     touched = 0
     for _ in range(30):
         model.advance(1)

@@ -1,4 +1,5 @@
 import math
+import time
 
 import numpy as np
 import pytest
@@ -96,8 +97,37 @@ def test_quiescent_skip_with_frozen_pair_forces_matches_stepping():
 
 
 def test_quiescent_skip_is_cheap():
-    # a dry slope that never fails: a million steps are one root search
+    # A dry slope (no rain: no wetting, no weight gain) never fails, so every step is quiet
+    # and the skip crosses the whole run in one trigger search (it finds none, jumps the
+    # clock to the end and fills the records it passes with the unchanged state). Skipping
+    # and stepping give the same bits (checked below), so only the work tells them apart:
+    # the CPU time of 10**7 steps of 100 blocks is bounded. Measured on a 2-core machine:
+    # ~1-2 ms with the skip; ~0.08 s per 10**5 steps without it, so ~8 s here. The 0.5 s
+    # bound leaves a slow runner >100x headroom and fails by >10x if the skip were disabled
+    # or stopped trusting the search (10**6 steps would not do: stepping them takes ~0.8 s).
+    # process_time, not wall time: other processes' load does not count; the kernels are
+    # compiled (or loaded from the cache) before the timed call.
+    n = 10**7
     p = Parameters(water_per_step=0.0)
+    BlockModel.lattice(2, 2, p, seed=0).run(2, record_every=1)
     model = BlockModel.lattice(10, 10, p, seed=0)
-    model.run(10**6, record_every=10**6)
-    assert model.step == 10**6 and not model.moving.any()
+    x0, y0 = model.x.copy(), model.y.copy()
+    assert model.quiet_steps(n) == n  # no block would move in the whole run
+    start = time.process_time()
+    ds = model.run(n, record_every=n // 10)
+    cpu = time.process_time() - start
+    assert model.step == n and not model.moving.any()
+    assert ds.step.values.tolist() == list(range(n // 10, n + 1, n // 10))
+    for name, initial in (("x", x0), ("y", y0), ("vx", 0.0), ("vy", 0.0), ("moving", False)):
+        assert (ds[name].values == initial).all(), name
+    for name in ("n_moving", "n_started", "n_broken", "kinetic_energy", "potential_energy"):
+        assert (ds[name].values == 0).all(), name
+    assert cpu < 0.5, f"{n} quiet steps of 100 blocks took {cpu:.2f} s of CPU: no skip?"
+    # plain stepping reaches the same state, bit for bit, at a step both models reach
+    stepped = BlockModel.lattice(10, 10, p, seed=0, quiescent_skip=False)
+    skipped = BlockModel.lattice(10, 10, p, seed=0)
+    a, b = stepped.run(3000, record_every=300), skipped.run(3000, record_every=300)
+    xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
+    for name in ("x", "y", "vx", "vy", "trigger_time"):
+        for other in (skipped, model):
+            assert np.array_equal(getattr(stepped, name), getattr(other, name), equal_nan=True)

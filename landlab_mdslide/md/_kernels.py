@@ -37,10 +37,10 @@ Layout of the bookkeeping arrays (int64 unless noted):
               ``mu_dyn_dry, mu_dyn_wet`` (the block's own dynamic friction, dry and fully
               wet, carried with it; negative: the zone's ``mu_d, mu_dlow``)
 bonds         ``bond_i < bond_j`` (int32, sorted by ``(i, j)``), ``bond_rest`` (float64),
-              ``bond_alive`` (uint8: 1 intact, 0 broken; 2 only inside a force pass: broken
-              in it), ``out_ptr`` (int32, n + 1: block ``i``'s bonds to higher blocks are
-              ``out_ptr[i]:out_ptr[i + 1]``), ``in_ptr``, ``in_id`` (int32: the ids of its bonds
-              to lower blocks are ``in_id[in_ptr[i]:in_ptr[i + 1]]``)
+              ``bond_alive`` (uint8: 1 intact, 0 broken), ``out_ptr`` (int32, n + 1: block
+              ``i``'s bonds to higher blocks are ``out_ptr[i]:out_ptr[i + 1]``), ``in_ptr``,
+              ``in_id`` (int32: the ids of its bonds to lower blocks are
+              ``in_id[in_ptr[i]:in_ptr[i + 1]]``)
 neighbours    ``nbr_ptr`` (int32, n + 1), ``nbr_j`` (int32): per block, the other blocks
               within the list range that are not intact bonds (both directions)
 ``surf``      float64, shape (nx, ny, 9): the zones' layers (:data:`~.surface.LAYERS`),
@@ -67,7 +67,7 @@ from .forces import (
     friction_floor,
     margin_rate_bound,
     pair_energy,
-    pair_force,
+    pair_force_per_length,
     wetting_decay,
 )
 from .parameters import CUTOFF_TOLERANCE
@@ -130,6 +130,10 @@ N_SCALARS = 8
 
 #: Positions spread over more than this many list ranges mean the integration blew up.
 MAX_SPREAD = 1e9
+#: Blocks per task of the parallel passes: each task is one compiled call over a range of
+#: blocks (the per-block helpers are inlined there, where numba's parfor pass cannot take
+#: them), so a call's cost is spread over many blocks.
+CHUNK = 512
 
 
 # ------------------------------------------------------------------ zones of the surface
@@ -306,7 +310,7 @@ def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
     return vx + h * ax * scale, vy + h * ay * scale
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _drift_by_walls(x0, y0, vx, vy, dt, surf, geom, max_move):
     """Drift ``x += dt v'`` from ``(x0, y0)`` that never ends in, or crosses, a wall zone.
 
@@ -375,110 +379,130 @@ def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
     return -c * v_n / r
 
 
-@njit(cache=True, inline="always")
-def _gather(i, x, y, vx, vy, kscale, mass, bonds, nbr_ptr, nbr_j, law):
-    """Sum of the pair forces on block ``i``: its bonds, then its contacts (a fixed order).
+@njit(cache=True)
+def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y):
+    """Force of bonds ``lo:hi`` on their lower block into ``fb_x, fb_y`` (0: a broken bond).
 
     Intact bonds use their own rest length (the initial distance of the pair, so the initial
     state is force-free) and break when stretched past ``rest * cutoff / spacing`` (bond rule
     ``rest``) or past ``cutoff`` (rule ``cutoff``, the paper's single interaction range for
     every pair) or, when ``break_force`` is finite, when their tension exceeds it (see
     ``Parameters.bond_rule``; the cutoff is inclusive either way); in the step it breaks, a
-    bond is an ordinary contact. Contacts interact at rest length ``spacing`` within the
-    inclusive ``cutoff`` (or, when ``contact_attraction`` is 0, only while closer than
-    ``spacing``: repulsive contacts). A pair's stiffness and break force are scaled by the
-    smaller ``kscale`` of its two blocks (1 in paper mode; the soil thickness in the grid
-    component, so a thin block's bonds are as soft as it is light). A bond breaking is marked
-    (``alive = 2``) and counted by its lower block only, and both ends decide it from the
-    same numbers, so the sum is the same whichever end is computed first.
-
-    Returns ``(fx, fy, n_broken, j)`` with ``j >= 0`` a block closer than ``min_distance``.
+    bond is an ordinary contact (:func:`pair_forces_range`). A pair's stiffness and break
+    force are scaled by the smaller ``kscale`` of its two blocks (1 in paper mode; the soil
+    thickness in the grid component, so a thin block's bonds are as soft as it is light);
+    with ``contact_damping`` each intact bond adds :func:`_dashpot`. Each bond is computed
+    once, by itself, so the pass runs in any order. Returns ``(broken, m)``: bonds broken,
+    and the first bond whose blocks are closer than ``min_distance`` (-1: none; the pass
+    stops there).
     """
-    bond_i, bond_j, bond_rest, bond_alive, out_ptr, in_ptr, in_id = bonds
-    spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = law
+    bond_i, bond_j, bond_rest, bond_alive = bonds[0], bonds[1], bonds[2], bonds[3]
+    spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
+        _pair_terms(fparams)
+    )
     damped = zeta > 0.0
-    xi, yi, ki = x[i], y[i], kscale[i]
-    fx = 0.0
-    fy = 0.0
     broken = 0
-    n_out = out_ptr[i + 1] - out_ptr[i]
-    for s in range(n_out + in_ptr[i + 1] - in_ptr[i]):
-        if s < n_out:
-            m = out_ptr[i] + s
-            j = bond_j[m]
-        else:
-            m = in_id[in_ptr[i] + s - n_out]
-            j = bond_i[m]
+    for m in range(lo, hi):
         if bond_alive[m] == 0:
+            fb_x[m] = 0.0
+            fb_y[m] = 0.0
             continue
-        dx = xi - x[j]
-        dy = yi - y[j]
+        i, j = bond_i[m], bond_j[m]
+        dx = x[i] - x[j]
+        dy = y[i] - y[j]
         r = math.sqrt(dx * dx + dy * dy)
         if r < r_min:
-            return fx, fy, broken, j
+            return broken, m
+        inv_r = 1.0 / r
         rest = bond_rest[m]
-        scale = min(ki, kscale[j])
-        f = pair_force(r, rest, k * scale, b)
+        scale = min(kscale[i], kscale[j])
+        f = pair_force_per_length(inv_r, rest, k * scale, b)
         r_break = r_cut if cutoff_rule else rest * stretch_max
-        if r > r_break or -f > break_force * scale:
-            if s < n_out:
-                bond_alive[m] = 2
-                broken += 1
-            if r > r_contact:
-                continue
-            f = pair_force(r, spacing, k * scale, b) / r
-        else:
-            f /= r
-            if damped:
-                f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
-        fx += f * dx
-        fy += f * dy
-    r2_contact = r_contact * r_contact
-    for s in range(nbr_ptr[i], nbr_ptr[i + 1]):
-        j = nbr_j[s]
-        dx = xi - x[j]
-        dy = yi - y[j]
-        r2 = dx * dx + dy * dy
-        if r2 > r2_contact:
-            continue
-        r = math.sqrt(r2)
-        if r < r_min:
-            return fx, fy, broken, j
-        f = pair_force(r, spacing, k * min(ki, kscale[j]), b) / r
-        if damped and r < spacing:
+        if r > r_break or -f * r > break_force * scale:
+            bond_alive[m] = 0
+            broken += 1
+            f = pair_force_per_length(inv_r, spacing, k * scale, b) if r <= r_contact else 0.0
+        elif damped:
             f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
-        fx += f * dx
-        fy += f * dy
-    return fx, fy, broken, -1
+        fb_x[m] = f * dx
+        fb_y[m] = f * dy
+    return broken, -1
 
 
 @njit(cache=True)
-def settle_breaks(bond_alive):
-    """Turn the bonds marked broken in the last force pass (2) into broken bonds (0)."""
-    for m in range(bond_alive.size):
-        if bond_alive[m] == 2:
-            bond_alive[m] = 0
+def pair_forces_range(
+    lo, hi, x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
+):
+    """Sum the pair forces on blocks ``lo:hi`` into ``fx, fy``: bonds, then contacts.
+
+    A block's bonds' forces come from :func:`bond_forces_range` (to higher blocks, then to
+    lower ones).
+
+    Contacts interact at rest length ``spacing`` within the inclusive ``cutoff`` (or, when
+    ``contact_attraction`` is 0, only while closer than ``spacing``: repulsive contacts),
+    with the smaller stiffness scale of the two blocks, and with ``contact_damping`` a
+    :func:`_dashpot` while pressed. Each block sums its own pairs in a fixed order, so its
+    force does not depend on which blocks were computed first, and a pair's two forces are
+    exactly opposite. Returns ``(i, j)``: the first block ``i`` closer than
+    ``min_distance`` to a block ``j`` (-1, -1: none; the pass stops there).
+    """
+    out_ptr, in_ptr, in_id = bonds[4], bonds[5], bonds[6]
+    spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
+        _pair_terms(fparams)
+    )
+    damped = zeta > 0.0
+    r2_contact = r_contact * r_contact
+    for i in range(lo, hi):
+        gx = 0.0
+        gy = 0.0
+        for m in range(out_ptr[i], out_ptr[i + 1]):  # bonds to higher blocks: ids in a row
+            gx += fb_x[m]
+            gy += fb_y[m]
+        for s in range(in_ptr[i], in_ptr[i + 1]):  # bonds to lower blocks
+            gx -= fb_x[in_id[s]]
+            gy -= fb_y[in_id[s]]
+        xi, yi, ki = x[i], y[i], kscale[i]
+        for s in range(nbr_ptr[i], nbr_ptr[i + 1]):  # contacts
+            j = nbr_j[s]
+            dx = xi - x[j]
+            dy = yi - y[j]
+            r2 = dx * dx + dy * dy
+            if r2 > r2_contact:
+                continue
+            r = math.sqrt(r2)
+            if r < r_min:
+                return i, j
+            f = pair_force_per_length(1.0 / r, spacing, k * min(ki, kscale[j]), b)
+            if damped and r < spacing:
+                f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
+            gx += f * dx
+            gy += f * dy
+        fx[i] = gx
+        fy[i] = gy
+    return -1, -1
 
 
 @njit(cache=True)
 def pair_forces(x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, info):
-    """Pair forces of all blocks into ``fx, fy`` (:func:`_gather` per block), one pass.
+    """Pair forces of all blocks into ``fx, fy`` (bonds, then gathered per block), one pass.
 
     Returns the number of bonds broken, or -1 when two blocks came closer than
     ``min_distance`` (``info[2:]`` names them).
     """
-    law = _pair_terms(fparams)
-    broken = 0
-    for i in range(x.size):
-        fx[i], fy[i], n_broken, j = _gather(
-            i, x, y, vx, vy, kscale, mass, bonds, nbr_ptr, nbr_j, law
-        )
-        broken += n_broken
-        if j >= 0:
-            info[2], info[3] = i, j
-            return -1
-    if broken:
-        settle_breaks(bonds[3])
+    fb_x = np.empty(bonds[0].size)
+    fb_y = np.empty(bonds[0].size)
+    broken, m = bond_forces_range(
+        0, fb_x.size, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y
+    )
+    if m >= 0:
+        info[2], info[3] = bonds[0][m], bonds[1][m]
+        return -1
+    i, j = pair_forces_range(
+        0, x.size, x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
+    )
+    if i >= 0:
+        info[2], info[3] = i, j
+        return -1
     return broken
 
 
@@ -502,41 +526,63 @@ def _cell_keys(x, y, r_max):
     return keys, ncy
 
 
-@njit(cache=True, inline="always")
-def _bonded(i, j, bonds):
-    """Whether ``i`` and ``j`` share an intact bond."""
-    bond_i, bond_j, bond_rest, bond_alive, out_ptr, in_ptr, in_id = bonds
-    if j > i:
-        for m in range(out_ptr[i], out_ptr[i + 1]):
-            if bond_j[m] == j:
-                return bond_alive[m] != 0
-    else:
-        for s in range(in_ptr[i], in_ptr[i + 1]):
-            m = in_id[s]
-            if bond_i[m] == j:
-                return bond_alive[m] != 0
-    return False
+@njit(cache=True)
+def _column_starts(skeys, ncy):
+    """Return where each sorted block's 3 x 3 neighbourhood starts, column by column.
+
+    ``starts[c + 1, a]`` is the first sorted block in column ``c`` (-1, 0, +1) of the
+    neighbourhood of sorted block ``a``. One merge-like sweep per column: the keys are
+    sorted, so the starts only move forward.
+    """
+    n = skeys.size
+    starts = np.empty((3, n), dtype=np.int32)
+    for c in range(3):
+        offset = (c - 1) * ncy - 1
+        b = 0
+        for a in range(n):
+            target = skeys[a] + offset
+            while b < n and skeys[b] < target:
+                b += 1
+            starts[c, a] = b
+    return starts
 
 
-def _neighbour_counts(x, y, r_max, keys, ncy, order, skeys, bonds, nbr_ptr, nbr_j, fill):
-    """One pass over the blocks: count (``fill`` False) or write (True) each one's list."""
+def _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, fill):
+    """One pass over the blocks: count (``fill`` False) or write (True) each one's list.
+
+    Block ``order[a]`` scans the sorted blocks from ``starts[c, a]`` while their key is in
+    its 3 x 3 neighbourhood, column by column, so its list comes in a fixed order.
+    """
     n = x.size
     r2max = r_max * r_max
-    for i in prange(n):
-        key = keys[i]
+    bond_i, bond_j, _, bond_alive, out_ptr, in_ptr, in_id = bonds
+    for a in prange(n):
+        i = order[a]
+        xi, yi = x[i], y[i]
         count = 0
         start = nbr_ptr[i]
-        for column in range(-1, 2):
-            base = key + column * ncy
-            lo = np.searchsorted(skeys, base - 1)
-            hi = np.searchsorted(skeys, base + 2)
-            for a in range(lo, hi):
-                j = order[a]
-                if j == i:
+        for c in range(3):
+            last = skeys[a] + (c - 1) * ncy + 1
+            b = starts[c, a]
+            while b < n and skeys[b] <= last:
+                j = order[b]
+                b += 1
+                dx = xi - x[j]
+                dy = yi - y[j]
+                if j == i or dx * dx + dy * dy > r2max:
                     continue
-                dx = x[i] - x[j]
-                dy = y[i] - y[j]
-                if dx * dx + dy * dy > r2max or _bonded(i, j, bonds):
+                bonded = False  # an intact bond? (written out: see _forces_and_update_chunk)
+                if j > i:
+                    for m in range(out_ptr[i], out_ptr[i + 1]):
+                        if bond_j[m] == j:
+                            bonded = bond_alive[m] != 0
+                            break
+                else:
+                    for s in range(in_ptr[i], in_ptr[i + 1]):
+                        if bond_i[in_id[s]] == j:
+                            bonded = bond_alive[in_id[s]] != 0
+                            break
+                if bonded:
                     continue
                 if fill:
                     nbr_j[start + count] = j
@@ -549,10 +595,10 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
     """Per block, the other blocks closer than ``r_max`` that are not intact bonds: O(N log N).
 
     Blocks are binned into square cells of side ``r_max`` and sorted by cell (stable); each
-    block scans its own and its 8 neighbour cells through binary search on the sorted keys.
-    Fills ``nbr_ptr`` and returns ``(nbr_j, count, ok)``: ``nbr_j`` is a new, larger array
-    when the list did not fit; ``ok`` is False (and nothing is written) when the blocks spread
-    over more than :data:`MAX_SPREAD` cells (the integration blew up).
+    block scans its own and its 8 neighbour cells, found by :func:`_column_starts` in the
+    sorted keys. Fills ``nbr_ptr`` and returns ``(nbr_j, count, ok)``: ``nbr_j`` is a new,
+    larger array when the list did not fit; ``ok`` is False (and nothing is written) when
+    the blocks spread over more than :data:`MAX_SPREAD` cells (the integration blew up).
     """
     n = x.size
     nbr_ptr[0] = 0
@@ -564,13 +610,14 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
         return nbr_j, 0, False
     order = np.argsort(keys, kind="mergesort")
     skeys = keys[order]
-    _neighbour_counts(x, y, r_max, keys, ncy, order, skeys, bonds, nbr_ptr, nbr_j, False)
+    starts = _column_starts(skeys, ncy)
+    _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, False)
     for i in range(n):
         nbr_ptr[i + 1] += nbr_ptr[i]
     count = nbr_ptr[n]
     if count > nbr_j.size:
         nbr_j = np.empty(int(1.5 * count) + 16, dtype=np.int32)
-    _neighbour_counts(x, y, r_max, keys, ncy, order, skeys, bonds, nbr_ptr, nbr_j, True)
+    _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, True)
     return nbr_j, count, True
 
 
@@ -739,8 +786,11 @@ def _edge_pass(moving, x, y, geom, nsx, nsy):
     return first
 
 
-def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move):
-    """Pass 1: half kick and drift of every moving block (static ones: ``v' = 0``).
+@njit(cache=True)
+def _kick_drift_chunk(
+    lo, hi, moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move
+):
+    """Half kick and drift of blocks ``lo:hi`` that move (static ones: ``v' = 0``).
 
     Returns the longest move squared and the lowest block whose position is not finite
     (``n``: none).
@@ -751,7 +801,8 @@ def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom
     v_d = fparams[V_THRESHOLD]
     longest2 = 0.0
     bad = n
-    for i in prange(n):
+    for i in range(lo, hi):
+        move2, bad_i = 0.0, n
         if moving[i]:
             ux, uy = _kick(vx[i], vy[i], ax[i], ay[i], afr[i], h, v_d)
             x0, y0 = x[i], y[i]
@@ -765,50 +816,94 @@ def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom
             x[i] = nx_
             y[i] = ny_
             if math.isfinite(nx_) and math.isfinite(ny_):
-                longest2 = max(longest2, (nx_ - x0) ** 2 + (ny_ - y0) ** 2)
+                move2 = (nx_ - x0) ** 2 + (ny_ - y0) ** 2
             else:
-                bad = min(bad, i)
+                bad_i = i
         else:
             vhx[i] = 0.0
             vhy[i] = 0.0
+        longest2 = max(longest2, move2)
+        bad = min(bad, bad_i)
     return longest2, bad
 
 
-def _forces_and_update(
-    step, clock, recompute, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step,
-    blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls,
-):  # fmt: skip
-    """Pass 3: pair forces (when anything moved) and stick/slip of every block at ``step``.
+def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move):
+    """Pass 1: half kick and drift of every moving block, in chunks (see :data:`CHUNK`)."""
+    n = x.size
+    longest2 = 0.0
+    bad = n
+    for c in prange((n + CHUNK - 1) // CHUNK):
+        move2, first_bad = _kick_drift_chunk(
+            c * CHUNK, min(n, (c + 1) * CHUNK), moving, x, y, vx, vy, ax, ay, afr, vhx, vhy,
+            fparams, surf, geom, walls, max_move,
+        )  # fmt: skip
+        longest2 = max(longest2, move2)
+        bad = min(bad, first_bad)
+    return longest2, bad
+
+
+@njit(cache=True)
+def _forces_and_update_chunk(
+    lo,
+    hi,
+    step,
+    clock,
+    recompute,
+    state,
+    blocks,
+    surf,
+    geom,
+    bonds,
+    nbr_ptr,
+    nbr_j,
+    fparams,
+    walls,
+    fb_x,
+    fb_y,
+):
+    """Pair forces (when anything moved) and stick/slip of blocks ``lo:hi`` at ``step``.
 
     Per block, the active force with the half-step velocity in the viscous term and the water
     of ``step``; a static block whose ``|F_a|`` reaches ``F_s + c'`` starts to move (paper eq.
     "condition"), a moving one gets the second half kick and sticks again when ``|v| < v_d``
-    while ``|F_a| < F_s + c'``. Returns ``(started, stopped, broken, close, bad)``: counts,
-    and the lowest block closer than ``min_distance`` to another, and the lowest with a
-    non-finite velocity (``n``: none).
+    while ``|F_a| < F_s + c'``. Returns ``(started, stopped, close, bad)``: counts, and the
+    lowest block closer than ``min_distance`` to another, and the lowest with a non-finite
+    velocity (``n``: none).
     """
+    x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step = state
     n = x.size
     h = 0.5 * fparams[DT]
     v_d = fparams[V_THRESHOLD]
     probe = 0.5 * fparams[SKIN]  # a wall this close takes the force pushing into it
-    law = _pair_terms(fparams)
     kscale, mass = blocks[STIFFNESS_SCALE], blocks[MASS]
     started = 0
     stopped = 0
-    broken = 0
     close = n
     bad = n
-    for i in prange(n):
-        if recompute:
-            gx, gy, n_broken, j = _gather(
-                i, x, y, vhx, vhy, kscale, mass, bonds, nbr_ptr, nbr_j, law
-            )
-            fx[i] = gx
-            fy[i] = gy
-            broken += n_broken
-            if j >= 0:
-                close = min(close, i)
-                continue
+    if recompute:
+        first, _ = pair_forces_range(
+            lo,
+            hi,
+            x,
+            y,
+            vhx,
+            vhy,
+            fx,
+            fy,
+            kscale,
+            mass,
+            bonds,
+            nbr_ptr,
+            nbr_j,
+            fparams,
+            fb_x,
+            fb_y,
+        )
+        if first >= 0:
+            return 0, 0, first, n
+    for i in range(lo, hi):
+        # written out: numba's inlining of a helper here compiles to a loop several times
+        # slower (measured), as it does for the pair loops above
         w = _water(i, step, clock, blocks)
         if not moving[i] and _surely_stable(i, w, x, y, fx, fy, blocks, surf, geom):
             continue  # stays static; its a and a_fric are set when it triggers
@@ -851,6 +946,48 @@ def _forces_and_update(
         vy[i] = nvy
         if not (math.isfinite(nvx) and math.isfinite(nvy)):
             bad = min(bad, i)
+    return started, stopped, close, bad
+
+
+def _forces_and_update(
+    step, clock, recompute, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls,
+    fb_x, fb_y,
+):  # fmt: skip
+    """Pass 3: pair forces and stick/slip of every block, in chunks (see :data:`CHUNK`).
+
+    When anything moved, the bonds' forces first (:func:`bond_forces_range`, each bond once),
+    then per block its pair force gathered and its stick/slip. Returns ``(started, stopped,
+    broken, close, bad)``: counts, and the lowest block closer than ``min_distance`` to
+    another, and the lowest with a non-finite velocity (``n``: none).
+    """
+    x, y, vhx, vhy = state[0], state[1], state[9], state[10]
+    n = x.size
+    n_bonds = fb_x.size
+    broken = 0
+    close_bond = n_bonds
+    if recompute:
+        for c in prange((n_bonds + CHUNK - 1) // CHUNK):
+            count, m = bond_forces_range(
+                c * CHUNK, min(n_bonds, (c + 1) * CHUNK), x, y, vhx, vhy, blocks[STIFFNESS_SCALE],
+                blocks[MASS], bonds, fparams, fb_x, fb_y,
+            )  # fmt: skip
+            broken += count
+            close_bond = min(close_bond, n_bonds if m < 0 else m)
+    if close_bond < n_bonds:
+        return 0, 0, broken, bonds[0][close_bond], n
+    started = 0
+    stopped = 0
+    close = n
+    bad = n
+    for c in prange((n + CHUNK - 1) // CHUNK):
+        counts = _forces_and_update_chunk(
+            c * CHUNK, min(n, (c + 1) * CHUNK), step, clock, recompute, state, blocks, surf,
+            geom, bonds, nbr_ptr, nbr_j, fparams, walls, fb_x, fb_y,
+        )  # fmt: skip
+        started += counts[0]
+        stopped += counts[1]
+        close = min(close, counts[2])
+        bad = min(bad, counts[3])
     return started, stopped, broken, close, bad
 
 
@@ -883,6 +1020,8 @@ def advance(
     walls = surf[:, :, WALL].max() > 0.0  # walls (1) or outlets (2) somewhere
     max_move = 0.5 * _zone_length(geom)
     damped = fparams[CONTACT_DAMPING] > 0.0
+    fb_x = np.empty(bonds[0].size)  # each bond's force on its lower block, this step
+    fb_y = np.empty(bonds[0].size)
     while clock[0] < step_end:
         step = clock[0]
         # a pending list rebuild may change the frozen forces: take one plain step first
@@ -942,11 +1081,10 @@ def advance(
         step += 1
         clock[0] = step
         started, stopped, broken, close, bad = _forces_and_update(
-            step, clock, drifted or rebuilt, x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy,
-            moving, trigger_step, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls,
+            step, clock, drifted or rebuilt, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j,
+            fparams, walls, fb_x, fb_y,
         )  # fmt: skip
         if broken > 0:
-            settle_breaks(bonds[3])
             counters[3] += broken
             nlist[1] = 1
         if close < n:

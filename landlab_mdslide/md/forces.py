@@ -13,6 +13,25 @@ from numba import njit
 
 
 @njit(cache=True)
+def pair_force_per_length(inv_r, rest, stiffness, exponent):
+    """:func:`pair_force` divided by ``r``, from ``1 / r``: the form the kernels use.
+
+    ``F(r) / r = k [(R/r)^(2b) - (R/r)^b] / r``; a pair at offset ``(dx, dy)`` feels
+    ``F / r (dx, dy)``. One division per pair (for ``1 / r``) instead of two.
+
+    Examples
+    --------
+    >>> pair_force_per_length(1.0 / 0.5, 1.0, 10.0, 1.0) == pair_force(0.5, 1.0, 10.0, 1.0) / 0.5
+    True
+    """
+    if exponent == 1.0:
+        s = rest * inv_r
+    else:
+        s = (rest * inv_r) ** exponent
+    return stiffness * (s * s - s) * inv_r
+
+
+@njit(cache=True)
 def pair_force(r, rest, stiffness, exponent):
     """Radial pair force of the 2-1 law, positive when repulsive.
 
@@ -78,7 +97,7 @@ _INV_E = math.exp(-1.0)
 
 @njit(cache=True)
 def wetting_decay(water, water_ref):
-    """The wetting factor ``e^(-w / w_ref)`` of paper eqs. 3 and 4 (1 dry, 0 soaked)."""
+    """Return the wetting factor ``e^(-w / w_ref)`` of paper eqs. 3 and 4 (1 dry, 0 soaked)."""
     return np.exp(-water / water_ref)
 
 
@@ -115,7 +134,7 @@ def wet_friction(mu_dry, mu_wet, water, water_ref):
 
 @njit(cache=True)
 def friction_floor(mu_dry, mu_wet):
-    """The least value :func:`wet_friction` takes at any wetting (``mu_wet <= mu_dry``).
+    """Return the least value :func:`wet_friction` takes at any wetting (``mu_wet <= mu_dry``).
 
     A static block whose active force is below the threshold with this friction holds
     whatever its water (the kernels' cheap test, no exponential).

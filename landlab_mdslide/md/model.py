@@ -216,14 +216,13 @@ class BlockModel:
         self._make_bonds(params.cutoff if bond_range is None else float(bond_range))
         self.threads = _threads(threads)
         self._nbr_ptr = np.zeros(n + 1, np.int32)
-        self._nbr_j = np.empty(n + 16, np.int32)
+        self._nbr_j = np.empty(n // 4 + 16, np.int32)  # grown when needed
         self._nlist = np.zeros(2, dtype=np.int64)
         self._drift = np.zeros(1)
         self._check_stability()
         self._rebuild_pairs()
         self._ax, self._ay, self._afr = np.zeros(n), np.zeros(n), np.zeros(n)
         self._fx, self._fy = np.zeros(n), np.zeros(n)
-        self._vhx, self._vhy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
         self._prime()
         self._nlist[1] = 0  # list and forces are fresh: nothing pending
@@ -465,7 +464,6 @@ class BlockModel:
         )
         self.threads = _threads(None)
         n = self.x.size
-        self._vhx, self._vhy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
         if "nbr_j" not in state:
             self._rebuild_pairs()
@@ -591,8 +589,6 @@ class BlockModel:
             "_afr",
             "_fx",
             "_fy",
-            "_vhx",
-            "_vhy",
         ):
             setattr(self, name, np.ascontiguousarray(getattr(self, name)[keep]))
         self._blocks = np.ascontiguousarray(self._blocks[:, keep])
@@ -647,7 +643,7 @@ class BlockModel:
         rows = tuple(records[name] for name in ("x", "y", "vx", "vy", "moving", "scalars"))
         kernel = K.advance_serial
         threads = numba.get_num_threads()
-        if self.threads > 1 and n >= PARALLEL_MIN_BLOCKS:
+        if n >= PARALLEL_MIN_BLOCKS:
             kernel = K.advance_parallel
             numba.set_num_threads(self.threads)
         try:
@@ -794,7 +790,7 @@ class BlockModel:
         self.moving_flags = np.concatenate([self.moving_flags, flags.astype(np.uint8)])
         self._trigger_step = np.concatenate([self._trigger_step, trig_step])
         self._counters[0] = int(self.moving_flags.sum())
-        for name in ("_ax", "_ay", "_afr", "_fx", "_fy", "_vhx", "_vhy"):
+        for name in ("_ax", "_ay", "_afr", "_fx", "_fy"):
             setattr(self, name, np.concatenate([getattr(self, name), zeros]))
         self._nbr_ptr = np.zeros(self.n_blocks + 1, np.int32)
         self._check_stability()
@@ -820,7 +816,11 @@ class BlockModel:
         self._raise_on(status)
 
     def _state(self):
-        """Return the per-block arrays the kernels update, in their order."""
+        """Return the per-block arrays the kernels update, in their order.
+
+        The half-step velocities live within one call of the kernels only (the first kick of
+        a step makes them from ``v`` and ``a``): fresh zeros each call, not model state.
+        """
         return (
             self.x,
             self.y,
@@ -831,8 +831,8 @@ class BlockModel:
             self._afr,
             self._fx,
             self._fy,
-            self._vhx,
-            self._vhy,
+            np.zeros(self.n_blocks),  # half-step velocities: scratch of one call
+            np.zeros(self.n_blocks),
             self.moving_flags,
             self._trigger_step,
         )
@@ -918,8 +918,11 @@ class BlockModel:
 
 _BOOKKEEPING = ("_clock", "_counters", "_fparams", "_nlist", "_drift", "_nbr_ptr", "_nbr_j")
 _BOND_NAMES = ("bond_i", "bond_j", "bond_rest", "bond_alive")
-#: Models with at least this many blocks run their passes on several threads.
-PARALLEL_MIN_BLOCKS = 20_000
+#: Models with at least this many blocks run the parallel build of the kernels, on
+#: ``threads`` threads (the same bits for any count). Smaller ones run the serial build, which
+#: starts no thread pool; its loops compile to slower code (88 against 120 ns per sliding
+#: block-step at 1,800 blocks, measured), but a pool's start costs more below this size.
+PARALLEL_MIN_BLOCKS = 5_000
 
 
 def _threads(threads):
