@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import constants, ndimage
 
+from .md.forces import wet_friction
 from .md.surface import Surface
 
 G = constants.g  # m s-2, the value LandslideProbability uses
@@ -27,15 +28,21 @@ def wet_friction_coefficient(tan_phi, water_m, wet_ratio, wetting_depth_m):
 
     Paper eq. 3 (corrected, see ``docs/model.md``) on the grid's wetting clock:
     ``mu = mu_s e^(-w/w_ref) + mu_slow (1 - e^(-w/w_ref))`` with ``mu_s = tan(phi)``,
-    ``mu_slow = wet_ratio tan(phi)`` and ``w_ref = wetting_depth_m``.
+    ``mu_slow = wet_ratio tan(phi)`` and ``w_ref = wetting_depth_m``: the block model's law
+    (:func:`~landlab_mdslide.md.forces.wet_friction`).
 
     Examples
     --------
     >>> wet_friction_coefficient(0.6, [0.0, 10.0], 0.8, 0.05).round(3).tolist()  # dry, wet
     [0.6, 0.48]
     """
-    decay = np.exp(-np.asarray(water_m) / wetting_depth_m)
-    return tan_phi * (wet_ratio + (1.0 - wet_ratio) * decay)
+    tan_phi, water, ratio = (
+        np.asarray(a, dtype=np.float64) for a in np.broadcast_arrays(tan_phi, water_m, wet_ratio)
+    )
+    mu = wet_friction(
+        tan_phi.ravel(), (ratio * tan_phi).ravel(), water.ravel(), float(wetting_depth_m)
+    )
+    return mu.reshape(tan_phi.shape)
 
 
 def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G, pore_water_m=0.0):

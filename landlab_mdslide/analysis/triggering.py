@@ -7,6 +7,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
+from ..md.forces import wet_friction
 from ..md.parameters import Parameters
 
 
@@ -87,7 +88,7 @@ def _trigger_time_one(mass, cohesion, mu_s, mu_slow, p):
     c_term = cohesion / (p.g * math.cos(alpha)) if p.g > 0 else math.inf
 
     def excess(t):  # m*(t) (tan(alpha) - mu_s,eff(t)) - c' / (g cos(alpha))
-        mu = mu_slow + (mu_s - mu_slow) * math.exp(-w0 * t) if w0 > 0 else mu_s
+        mu = wet_friction(mu_s, mu_slow, w0 * t, 1.0) if w0 > 0 else mu_s  # w / w_ref = w0 t
         return (mass + rate * t) * (tan_a - mu) - c_term
 
     if excess(0.0) >= 0.0:

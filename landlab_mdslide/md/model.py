@@ -463,7 +463,6 @@ class BlockModel:
             *(np.array(state[name].values) for name in _BOND_NAMES), self.x.size
         )
         self.threads = _threads(None)
-        n = self.x.size
         self._info = np.zeros(4, dtype=np.int64)
         if "nbr_j" not in state:
             self._rebuild_pairs()
