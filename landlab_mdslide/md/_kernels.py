@@ -139,7 +139,7 @@ CHUNK = 512
 # ------------------------------------------------------------------ zones of the surface
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _geom_tuple(g):
     """Return the zone lookup as a tuple: values, not memory.
 
@@ -150,7 +150,7 @@ def _geom_tuple(g):
     return (g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _raw_zone(x, y, geom):
     """Zone indices of point ``(x, y)``, unclamped (see ``geom`` in the module docstring)."""
     if geom[G_MODE] == 0.0:
@@ -164,13 +164,13 @@ def _raw_zone(x, y, geom):
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _zone(x, y, geom, nsx, nsy):
     ix, iy = _raw_zone(x, y, geom)
     return min(max(ix, 0), nsx - 1), min(max(iy, 0), nsy - 1)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _zone_length(geom):
     """Return the shortest move that can change a point's zone index (length)."""
     if geom[G_MODE] == 0.0:
@@ -180,7 +180,7 @@ def _zone_length(geom):
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _near_edge(x, y, geom, nsx, nsy):
     """On a bounded surface: whether ``(x, y)`` lies in or beyond its outermost ring of zones."""
     if geom[G_BOUNDED] == 0.0:
@@ -189,19 +189,19 @@ def _near_edge(x, y, geom, nsx, nsy):
     return ix < 1 or iy < 1 or ix > nsx - 2 or iy > nsy - 2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _is_wall(x, y, surf, geom):
     ix, iy = _zone(x, y, geom, surf.shape[0], surf.shape[1])
     return surf[ix, iy, WALL] == 1.0
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _is_outlet(x, y, surf, geom):
     ix, iy = _zone(x, y, geom, surf.shape[0], surf.shape[1])
     return surf[ix, iy, WALL] == 2.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def zones_of(x, y, geom, nsx, nsy):
     """Clamped zone indices of many points: the lookup the kernels use, for Python callers."""
     ix = np.empty(x.size, np.int64)
@@ -214,12 +214,12 @@ def zones_of(x, y, geom, nsx, nsy):
 # ------------------------------------------------------------------ one block's forces
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _water(i, step, clock, blocks):
     return blocks[WATER_BASE, i] + (step - clock[1]) * blocks[WATER_RATE, i]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
     """Active force, static threshold and dynamic-friction deceleration of block ``i``.
 
@@ -249,13 +249,13 @@ def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
     return m_star, fa_x, fa_y, threshold, a_friction
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _norm(x, y):
     # sqrt(x^2 + y^2): libm's hypot guards against overflow nobody needs here, at 4x the cost
     return math.sqrt(x * x + y * y)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _loaded(fa_x, fa_y, threshold):
     """Whether the active force reaches the static threshold, ``|F_a| >= F_s + c'``.
 
@@ -264,7 +264,7 @@ def _loaded(fa_x, fa_y, threshold):
     return fa_x * fa_x + fa_y * fa_y >= threshold * threshold
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
     """Tell whether static block ``i`` holds whatever its wetting: ``|F_a| < F_s,min + c'``.
 
@@ -283,7 +283,7 @@ def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
     return fa_x * fa_x + fa_y * fa_y < floor * floor
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
     """Half kick ``v += h a`` with dynamic friction that never reverses the velocity.
 
@@ -310,7 +310,7 @@ def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
     return vx + h * ax * scale, vy + h * ay * scale
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _drift_by_walls(x0, y0, vx, vy, dt, surf, geom, max_move):
     """Drift ``x += dt v'`` from ``(x0, y0)`` that never ends in, or crosses, a wall zone.
 
@@ -342,7 +342,7 @@ def _drift_by_walls(x0, y0, vx, vy, dt, surf, geom, max_move):
     return px, py, vx, vy
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _pair_terms(fparams):
     """Return the pair law's constants: spacing, k, b, cutoff, bond limits, contact range."""
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
@@ -361,7 +361,7 @@ def _pair_terms(fparams):
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
     """Return the normal dashpot of a bond or pressed contact, per unit of ``(dx, dy)``.
 
@@ -379,7 +379,7 @@ def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
     return -c * v_n / r
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y):
     """Force of bonds ``lo:hi`` on their lower block into ``fb_x, fb_y`` (0: a broken bond).
 
@@ -429,7 +429,7 @@ def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, 
     return broken, -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_forces_range(
     lo, hi, x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
 ):
@@ -482,7 +482,7 @@ def pair_forces_range(
     return -1, -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_forces(x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, info):
     """Pair forces of all blocks into ``fx, fy`` (bonds, then gathered per block), one pass.
 
@@ -526,7 +526,7 @@ def _cell_keys(x, y, r_max):
     return keys, ncy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _column_starts(skeys, ncy):
     """Return where each sorted block's 3 x 3 neighbourhood starts, column by column.
 
@@ -624,7 +624,7 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
 # ------------------------------------------------------------------ energy, loads, records
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
     """Total pair energy: intact bonds about their rest length, other pairs in contact."""
     bond_i, bond_j, bond_rest, bond_alive = bonds[0], bonds[1], bonds[2], bonds[3]
@@ -650,7 +650,7 @@ def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
     return energy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def block_loads(clock, x, y, vx, vy, fx, fy, blocks, surf, geom, out_force, out_threshold):
     """Per block, ``|F_a|`` and the static threshold ``F_s + c'`` of the current state."""
     for i in range(x.size):
@@ -662,7 +662,7 @@ def block_loads(clock, x, y, vx, vy, fx, fy, blocks, surf, geom, out_force, out_
         out_threshold[i] = threshold
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, records):
     rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar = records
     kinetic = 0.0
@@ -695,7 +695,7 @@ def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, ener
 # ------------------------------------------------------------------ the quiescent skip
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
     """Return the per-block constants of the skip's search.
 
@@ -714,7 +714,7 @@ def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
     return rate, g_t, g_n, mu_floor, _norm(fx[i], fy[i]), surf[ix, iy, COHESION] * blocks[AREA, i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
     """First step in ``(step, step_end]`` at which a static block would start to move.
 
@@ -786,7 +786,7 @@ def _edge_pass(moving, x, y, geom, nsx, nsy):
     return first
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _kick_drift_chunk(
     lo, hi, moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move
 ):
@@ -842,7 +842,7 @@ def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom
     return longest2, bad
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _forces_and_update_chunk(
     lo,
     hi,
@@ -1112,7 +1112,7 @@ def advance(
     return OK, nbr_j
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _close_partner(i, x, y, bonds, nbr_ptr, nbr_j, fparams):
     """Return the block that came closer than ``min_distance`` to block ``i`` (-1: none)."""
     bond_i, bond_j, bond_alive, out_ptr, in_ptr, in_id = (
@@ -1133,7 +1133,7 @@ def _close_partner(i, x, y, bonds, nbr_ptr, nbr_j, fparams):
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def prime(clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, fparams, counters, info):
     """Compute the forces and accelerations of the current state (before the first step).
 
@@ -1182,7 +1182,7 @@ def _compile(py_func, namespace, suffix, parallel):
     func = FunctionType(py_func.__code__, namespace, name, py_func.__defaults__)
     func.__qualname__ = name
     func.__doc__ = py_func.__doc__
-    return njit(cache=True, parallel=parallel)(func)
+    return njit(cache=True, parallel=parallel, error_model="numpy")(func)
 
 
 _PASSES = (_cell_keys, _neighbour_counts, _edge_pass, _kick_drift, _forces_and_update)
@@ -1191,6 +1191,8 @@ _PASSES = (_cell_keys, _neighbour_counts, _edge_pass, _kick_drift, _forces_and_u
 def _build(suffix, parallel):
     """Compile the step's passes, with ``prange`` parallel or not, and the drivers over them."""
     namespace = dict(globals())  # the drivers find the passes of this build by their names
+    if not parallel:
+        namespace["prange"] = range
     for py_func in _PASSES:
         namespace[py_func.__name__] = _compile(py_func, namespace, suffix, parallel)
     namespace["_build_neighbours"] = _compile(_build_neighbours, namespace, suffix, False)

@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_force_per_length(inv_r, rest, stiffness, exponent):
     """:func:`pair_force` divided by ``r``, from ``1 / r``: the form the kernels use.
 
@@ -31,7 +31,7 @@ def pair_force_per_length(inv_r, rest, stiffness, exponent):
     return stiffness * (s * s - s) * inv_r
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_force(r, rest, stiffness, exponent):
     """Radial pair force of the 2-1 law, positive when repulsive.
 
@@ -65,7 +65,7 @@ def pair_force(r, rest, stiffness, exponent):
     return stiffness * (s * s - s)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _power_integral(r, rest, p):
     # integral of (rest / u)^p du from rest to r
     if p == 1.0:
@@ -73,7 +73,7 @@ def _power_integral(r, rest, p):
     return rest * ((r / rest) ** (1.0 - p) - 1.0) / (1.0 - p)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_energy(r, rest, stiffness, exponent):
     """Potential energy of the 2-1 law, zero at the rest length: ``F = -dU/dr``.
 
@@ -95,19 +95,19 @@ def pair_energy(r, rest, stiffness, exponent):
 _INV_E = math.exp(-1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wetting_decay(water, water_ref):
     """Return the wetting factor ``e^(-w / w_ref)`` of paper eqs. 3 and 4 (1 dry, 0 soaked)."""
     return np.exp(-water / water_ref)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def friction_at(mu_dry, mu_wet, decay):
     """Friction at wetting factor ``decay``: ``mu_dry decay + mu_wet (1 - decay)``."""
     return mu_wet + (mu_dry - mu_wet) * decay
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wet_friction(mu_dry, mu_wet, water, water_ref):
     """Friction coefficient of a block that has absorbed ``water``.
 
@@ -132,7 +132,7 @@ def wet_friction(mu_dry, mu_wet, water, water_ref):
     return friction_at(mu_dry, mu_wet, wetting_decay(water, water_ref))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def friction_floor(mu_dry, mu_wet):
     """Return the least value :func:`wet_friction` takes at any wetting (``mu_wet <= mu_dry``).
 
@@ -147,7 +147,7 @@ def friction_floor(mu_dry, mu_wet):
     return min(mu_dry, mu_wet)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def margin_rate_bound(water_rate, mass, water_ref, mu_dry, mu_wet, g_t, g_n):
     """Upper bound of how fast a static block's margin ``|F_a| - (F_s + c')`` rises per step.
 

@@ -642,7 +642,7 @@ class BlockModel:
         rows = tuple(records[name] for name in ("x", "y", "vx", "vy", "moving", "scalars"))
         kernel = K.advance_serial
         threads = numba.get_num_threads()
-        if n >= PARALLEL_MIN_BLOCKS:
+        if self.threads > 1 and n >= PARALLEL_MIN_BLOCKS:
             kernel = K.advance_parallel
             numba.set_num_threads(self.threads)
         try:
@@ -917,10 +917,9 @@ class BlockModel:
 
 _BOOKKEEPING = ("_clock", "_counters", "_fparams", "_nlist", "_drift", "_nbr_ptr", "_nbr_j")
 _BOND_NAMES = ("bond_i", "bond_j", "bond_rest", "bond_alive")
-#: Models with at least this many blocks run the parallel build of the kernels, on
-#: ``threads`` threads (the same bits for any count). Smaller ones run the serial build, which
-#: starts no thread pool; its loops compile to slower code (88 against 120 ns per sliding
-#: block-step at 1,800 blocks, measured), but a pool's start costs more below this size.
+#: Models with at least this many blocks run the parallel build of the kernels when
+#: ``threads > 1`` (the same bits for any count); smaller ones, or one thread, run the serial
+#: build, which starts no thread pool (OpenMP's is not fork-safe once started).
 PARALLEL_MIN_BLOCKS = 5_000
 
 
