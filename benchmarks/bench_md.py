@@ -288,12 +288,13 @@ def main(argv=None):
         if row is None:
             print("lammps not installed: no LAMMPS column")
             break
-        rows.append({"case": "lammps", **row})
+        row = {"case": "lammps", **row}
+        rows.append(row)
         _print_row("lammps", row)
         ours = next(
             r
             for r in rows
-            if (r["case"], r["blocks"], r["threads"]) == ("sliding", row["blocks"], 1)
+            if (r["case"], r["blocks"], r.get("threads")) == ("sliding", row["blocks"], 1)
         )
         row["sliding_over_lammps"] = ours["particle_steps_per_s"] / row["particle_steps_per_s"]
         print(f"         sliding, one thread, over LAMMPS: {row['sliding_over_lammps']:.2f}x")
