@@ -464,9 +464,60 @@ class BlockModel:
         )
         self.threads = _threads(None)
         self._info = np.zeros(4, dtype=np.int64)
+        self._check_state()
+        self._check_stability()
         if "nbr_j" not in state:
             self._rebuild_pairs()
         return self
+
+    def _check_state(self):
+        """Refuse a loaded state whose arrays do not fit together (damaged or foreign files).
+
+        Checks every shape, index, flag and finite value the kernels rely on: they do not
+        check bounds, so a bad index would read or write outside an array.
+        """
+        n = self.x.size
+
+        def fail(what):
+            raise ValueError(f"BlockModel state is invalid: {what}")
+
+        shapes = {name: (n,) for name in ("x", "y", "vx", "vy", "_x0", "_y0", "moving_flags")}
+        shapes.update({name: (n,) for name in ("_trigger_step", "_ax", "_ay", "_afr")})
+        shapes.update({"_fx": (n,), "_fy": (n,), "_blocks": (K.N_BLOCK_PROPS, n)})
+        shapes.update({"_clock": (3,), "_counters": (4,), "_nlist": (2,), "_drift": (1,)})
+        shapes.update({"_fparams": (K.N_FPARAMS,), "_nbr_ptr": (n + 1,)})
+        for name, shape in shapes.items():
+            if getattr(self, name).shape != shape:
+                fail(f"{name.lstrip('_')} has shape {getattr(self, name).shape}, not {shape}")
+        for name in ("x", "y", "vx", "vy", "_x0", "_y0", "_ax", "_ay", "_afr", "_fx", "_fy"):
+            if not np.isfinite(getattr(self, name)).all():
+                fail(f"{name.lstrip('_')} holds non-finite values")
+        b = self._blocks
+        rows = {"mass": b[K.MASS] > 0, "water": b[K.WATER_BASE] >= 0}
+        rows.update({"water_rate": b[K.WATER_RATE] >= 0, "water_ref": b[K.WATER_REF] > 0})
+        rows.update({"area": b[K.AREA] >= 0, "drag": b[K.DRAG] >= 0})
+        rows.update({"stiffness_scale": b[K.STIFFNESS_SCALE] > 0})
+        rows.update({"turbulence": b[K.TURBULENCE] >= 0})
+        for name, ok in rows.items():
+            if not ok.all():
+                fail(f"{name} must be valid for every block (first bad: block "
+                     f"{int(np.flatnonzero(~ok)[0])})")  # fmt: skip
+        if not np.isin(self.moving_flags, (0, 1)).all():
+            fail("moving flags other than 0 and 1")
+        if self._counters[0] != int(self.moving_flags.sum()) or self._clock[0] < 0:
+            fail("its counters do not match its blocks")
+        bi, bj, rest, alive = self._bonds[:4]
+        if bi.size and not (
+            (bi >= 0).all() and (bj < n).all() and (bi < bj).all() and np.isin(alive, (0, 1)).all()
+        ):
+            fail(f"bond ends outside the {n} blocks, or bad bond flags")
+        if not (np.isfinite(rest) & (rest > 0)).all():
+            fail("bond rest lengths must be finite and > 0")
+        ptr, count = self._nbr_ptr, int(self._nlist[0])
+        if ptr[0] != 0 or (np.diff(ptr) < 0).any() or ptr[-1] != count or count > self._nbr_j.size:
+            fail("its neighbour list does not fit its blocks")
+        if count and not ((self._nbr_j[:count] >= 0) & (self._nbr_j[:count] < n)).all():
+            fail(f"neighbour indices outside the {n} blocks")
 
     # -------------------------------------------------------------------- run
 
@@ -882,6 +933,18 @@ class BlockModel:
         return math.inf if omega2 == 0.0 else 2.0 / math.sqrt(omega2)
 
     def _check_stability(self):
+        p = self.params
+        # the viscous term, explicit with the half-step velocity, multiplies it by
+        # (1 - dt drag / m) per step: stable below 2
+        ratio = p.dt * self._blocks[K.DRAG] / self._blocks[K.MASS]
+        if ratio.size and not ratio.max() < 2.0:
+            k = int(np.argmax(ratio))
+            raise ValueError(
+                f"drag = {float(self._blocks[K.DRAG][k])!r} on block {k} (mass "
+                f"{float(self._blocks[K.MASS][k]):.3g}) is beyond the stability limit of the "
+                f"explicit viscous step: dt drag / m = {float(ratio[k]):.3g} must be < 2; use "
+                f"dt < {2.0 * float(self._blocks[K.MASS][k] / self._blocks[K.DRAG][k]):.3g}"
+            )
         limit = self.stable_dt()
         if not self.params.dt < limit:
             p = self.params
@@ -892,6 +955,21 @@ class BlockModel:
                 f"up; use dt < {limit:.3g}, or a lower stiffness"
             )
 
+    def _overlap_advice(self):
+        p = self.params
+        # the 2-1 law's energy to squeeze a pair from R to 0.1 R: k R (ln 0.1 + 10 - 1)
+        barrier = p.stiffness * p.spacing * (math.log(MIN_DISTANCE_FRACTION) + 1.0 / 0.1 - 1.0)
+        if p.stiffness == 0.0 or p.exponent < 0.5:
+            return (
+                f"the pair law barely repels (stiffness = {p.stiffness!r}, exponent = "
+                f"{p.exponent!r}), so blocks run through each other; raise stiffness or exponent"
+            )
+        return (
+            "the pair law could not hold them apart: the integration blew up (reduce dt), or "
+            f"they met with more energy than its barrier of about {barrier:.3g} (raise "
+            "stiffness)"
+        )
+
     def _raise_on(self, status):
         if status == K.OK:
             return
@@ -900,7 +978,7 @@ class BlockModel:
         if status == K.TOO_CLOSE:
             raise FloatingPointError(
                 f"blocks {i} and {j} came closer than {MIN_DISTANCE_FRACTION} x spacing at "
-                f"step {step} (t = {t:g}): the integration blew up; reduce dt or stiffness"
+                f"step {step} (t = {t:g}): {self._overlap_advice()}"
             )
         if status == K.NOT_FINITE:
             raise FloatingPointError(

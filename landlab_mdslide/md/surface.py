@@ -18,6 +18,9 @@ import numpy as np
 
 from .parameters import Parameters
 
+#: The largest rough plane :meth:`Surface.rough_plane` makes (bytes).
+MAX_SURFACE_BYTES = 4 * 2**30
+
 #: Order of the layers in :attr:`Surface.layers`.
 LAYERS = ("mu_s", "mu_slow", "mu_d", "mu_dlow", "cohesion", "g_x", "g_y", "g_normal", "wall")
 
@@ -153,8 +156,15 @@ class Surface:
         xmin, xmax, ymin, ymax = bounds
         z = params.zone_size
         x0, y0 = xmin - z, ymin - z
-        nx = int(np.floor((xmax - x0) / z)) + 2
-        ny = int(np.floor((ymax - y0) / z)) + 2
+        nx_f, ny_f = np.floor((xmax - x0) / z) + 2, np.floor((ymax - y0) / z) + 2
+        size = nx_f * ny_f * len(LAYERS) * 8
+        if not size <= MAX_SURFACE_BYTES:
+            raise ValueError(
+                f"Parameters.zone_size = {z!r} makes {nx_f:.3g} x {ny_f:.3g} zones over the "
+                f"blocks' extent, {size / 2**30:.3g} GiB of surface (at most "
+                f"{MAX_SURFACE_BYTES / 2**30:.0f} GiB): use larger zones"
+            )
+        nx, ny = int(nx_f), int(ny_f)
         means = (params.mu_s, params.mu_slow, params.mu_d, params.mu_dlow)
         draws = [rng.normal(m, params.friction_sd, (nx, ny)) for m in means]
         cohesion = rng.normal(params.cohesion_mean, params.cohesion_sd, (nx, ny))

@@ -1,0 +1,87 @@
+"""The block model refuses what it cannot run, with errors that say what to change."""
+
+import numpy as np
+import pytest
+
+from landlab_mdslide.md import PAPER, BlockModel
+
+
+def _state():
+    model = BlockModel.lattice(6, 4, PAPER, seed=1)
+    model.run(300, record_every=300)
+    return model.state()
+
+
+def _damaged(change):
+    state = _state().copy(deep=True)
+    change(state)
+    return state
+
+
+def _set(name, index, value):
+    def change(state):
+        values = state[name].values.copy()
+        values[index] = value
+        state[name] = (state[name].dims, values)
+
+    return change
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (_set("bond_i", 0, 10**6), "bond ends outside"),  # a segfault before
+        (_set("bond_j", 3, -5), "bond ends outside"),
+        (_set("x", 2, np.nan), "x holds non-finite"),
+        (_set("blocks", (0, 1), -1.0), "mass must be valid"),
+        (_set("bond_rest", 0, 0.0), "rest lengths"),
+        (_set("moving_flags", 0, 7), "moving flags"),
+        (_set("nbr_ptr", 3, 10**6), "neighbour list"),
+    ],
+)
+def test_a_damaged_state_is_refused(change, match):
+    with pytest.raises(ValueError, match=match):
+        BlockModel.from_state(_damaged(change))
+
+
+def test_a_state_with_fewer_blocks_than_its_bonds_refer_to_is_refused():
+    state = _state()
+    fewer = state.isel(block=slice(0, 10))  # bonds still name blocks up to 23
+    with pytest.raises(ValueError, match="BlockModel state is invalid"):
+        BlockModel.from_state(fewer)
+
+
+def test_an_intact_state_still_loads_and_continues():
+    state = _state()
+    model = BlockModel.from_state(state)
+    model.run(10)
+    assert model.step == 310
+
+
+def test_drag_beyond_the_explicit_step_limit_is_refused():
+    # damping 1e6 gave "reduce dt" at every dt the user tried; the limit is dt drag / m < 2
+    with pytest.raises(ValueError, match=r"dt drag / m = .* must be < 2; use dt < "):
+        BlockModel.lattice(3, 3, PAPER.replace(viscosity=1e6))
+    BlockModel.lattice(3, 3, PAPER.replace(viscosity=150.0))  # dt drag / m = 1.5 (masses ~1)
+
+
+def test_an_overlap_with_a_law_that_barely_repels_says_so(free_params):
+    model = BlockModel(
+        [0.0, 1.5], [0.0, 0.0], [1.0, 1.0], free_params.replace(stiffness=0.0), vx=[5.0, -5.0]
+    )
+    with pytest.raises(FloatingPointError, match="barely repels .* raise stiffness"):
+        model.run(100)
+
+
+def test_an_overlap_names_both_remedies_and_the_barrier(free_params):
+    p = free_params.replace(stiffness=1e-3)
+    model = BlockModel([0.0, 1.2], [0.0, 0.0], [1.0, 1.0], p, vx=[10.0, -10.0])
+    with pytest.raises(
+        FloatingPointError, match=r"reduce dt\), or .* barrier of about 0.0067 \(raise stiffness"
+    ):
+        model.run(100)
+
+
+def test_zones_too_small_to_allocate_are_refused_before_allocating():
+    with pytest.raises(ValueError, match=r"zone_size = 1e-06 makes .* GiB of surface"):
+        BlockModel.lattice(10, 10, PAPER.replace(zone_size=1e-6))
