@@ -134,7 +134,25 @@ def stack_members(members, params, seeds):
     >>> ens = stack_members(members, [PAPER, PAPER], [0, 1])
     >>> dict(ens.sizes), ens.seed.values.tolist()
     ({'member': 2, 'time': 2, 'block': 8}, [0, 1])
+
+    Members recorded at other times (another ``dt``) keep their own: ``time`` is then a
+    plain record axis and ``member_time`` (member, time) holds each member's model times.
+
+    >>> other = run_member(PAPER.replace(dt=0.005), 0, 4, 2, 20, 10)
+    >>> ens = stack_members([members[0], other], [PAPER, PAPER.replace(dt=0.005)], [0, 0])
+    >>> ens.member_time.values.tolist()
+    [[0.1, 0.2], [0.05, 0.1]]
     """
+    times = [m["time"] for m in members if "time" in m.coords]
+    if len(times) not in (0, len(members)) or any(t.shape != times[0].shape for t in times):
+        raise ValueError(
+            "stack_members: the members' records do not line up (record counts "
+            f"{sorted({t.size for t in times})} among {len(members)} members with a time "
+            "axis); run them with the same n_steps and record_every"
+        )
+    own_times = any(not np.array_equal(t.values, times[0].values) for t in times)
+    if own_times:  # one time axis would give every member the first member's times
+        members = [m.drop_vars("time") for m in members]
     ens = xr.concat(
         members,
         dim="member",
@@ -149,7 +167,11 @@ def stack_members(members, params, seeds):
     }
     for f in dataclasses.fields(Parameters):
         coords[f.name] = ("member", np.array([getattr(p, f.name) for p in params]))
+    if own_times:
+        coords["member_time"] = (("member", "time"), np.stack([t.values for t in times]))
     ens = ens.assign_coords(coords)
+    if own_times:
+        ens["member_time"].attrs = dict(times[0].attrs)
     for name in ("seed", *[f.name for f in dataclasses.fields(Parameters)]):
         ens.attrs.pop(name, None)
     return ens

@@ -113,3 +113,19 @@ def test_the_reports_member_function_on_the_cluster_equals_serial(cluster):
     assert serial.sizes["lag"] > 200 and "x" not in serial  # no per-block positions kept
     with distributed.Client(cluster) as client:
         _same_bits(run_ensemble(PAPER, [0, 1], **kwargs, client=client), serial)
+
+
+def test_members_of_other_dt_keep_their_own_times():
+    # join="override" gave every member the first member's time axis
+    from landlab_mdslide.ensemble import run_member, stack_members
+    from landlab_mdslide.md import PAPER
+
+    params = [PAPER, PAPER.replace(dt=0.005)]
+    members = [run_member(p, 3, 6, 3, 40, 10) for p in params]
+    ens = stack_members(members, params, [3, 3])
+    for k, member in enumerate(members):
+        assert np.array_equal(ens.member_time[k].values, member.time.values)
+        assert np.array_equal(ens.kinetic_energy[k].values, member.kinetic_energy.values)
+    assert "time" not in ens.indexes and ens.member_time.attrs == members[0].time.attrs
+    same = stack_members(members[:1] * 2, params[:1] * 2, [3, 4])
+    assert "member_time" not in same.coords and np.array_equal(same.time, members[0].time)
