@@ -487,7 +487,7 @@ def merge(host, guest, terrain):
     vX, vY = guest.frame.to_map(g.vx, g.vy)
     vX, vY = vX - guest.frame.origin_x, vY - guest.frame.origin_y
     vx, vy = host.frame.to_plane(vX + host.frame.origin_x, vY + host.frame.origin_y)
-    bi, bj, rest, alive = (a.copy() for a in g._bonds[:4])
+    bi, bj, rest, alive = g.bonds()
     keep = alive.astype(bool)
     bi, bj, rest = bi[keep], bj[keep], rest[keep]
     r_old = np.hypot(g.x[bi] - g.x[bj], g.y[bi] - g.y[bj])

@@ -26,7 +26,7 @@ def _velocities():
 
 
 def _broken_rest_lengths(model):
-    _, _, rest, alive = model._bonds[:4]
+    _, _, rest, alive = model.bonds()
     return sorted(rest[alive == 0].tolist())
 
 
@@ -58,11 +58,11 @@ def test_kernel_breaks_the_bonds_the_reference_rule_names(free_params, rule):
     rng = np.random.default_rng(7)
     model = BlockModel.lattice(12, 8, params)
     # set_positions computes the forces there and breaks what is past the limit
-    bi, bj, rest = (a.copy() for a in model._bonds[:3])
+    bi, bj, rest, _ = model.bonds()
     model.set_positions(
         model.x + rng.normal(0, 0.2, model.n_blocks), model.y + rng.normal(0, 0.2, model.n_blocks)
     )
-    alive = model._bonds[3]
+    alive = model.bonds()[3]
     count = model.n_broken
     r = np.hypot(model.x[bi] - model.x[bj], model.y[bi] - model.y[bj])
     expected = ref.bond_breaks(r, rest, params)

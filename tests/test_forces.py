@@ -92,7 +92,7 @@ def test_kernel_forces_match_reference_and_newton(rng, free_params):
     # displace the blocks so bonds carry force and new unbonded contacts appear
     model.set_positions(x + rng.normal(0, 0.08, x.size), y + rng.normal(0, 0.08, x.size))
     fx, fy = model.pair_force_vectors
-    bi, bj, rest, alive = model._bonds[:4]
+    bi, bj, rest, alive = model.bonds()
     bonds = {(int(i), int(j)): r for i, j, r, a in zip(bi, bj, rest, alive, strict=True) if a}
     rfx, rfy = ref.pair_forces(model.x, model.y, bonds, free_params)
     assert np.abs(fx).max() > 0.1

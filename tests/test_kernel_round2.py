@@ -48,7 +48,7 @@ def test_threads_must_be_a_usable_count():
 def _omega_max(model):
     """Largest angular frequency of the linearised bonded lattice (dense eigenproblem)."""
     n = model.n_blocks
-    bi, bj, rest = (a.astype(int) if k < 2 else a for k, a in enumerate(model._bonds[:3]))
+    bi, bj, rest, _ = model.bonds()
     stiffness = np.zeros((2 * n, 2 * n))
     p = model.params
     for i, j, r in zip(bi, bj, rest, strict=True):

@@ -125,7 +125,7 @@ def test_contacts_are_found_whatever_the_speed(free_params):
         p,
         vx=np.r_[np.full(12, 45.0), np.full(12, -45.0)],
     )
-    bi, bj, rest = (b.tolist() for b in model._bonds[:3])
+    bi, bj, rest = (b.tolist() for b in model.bonds()[:3])
     bonds = dict(zip(zip(bi, bj, strict=True), rest, strict=True))
     touched = 0
     for _ in range(30):
@@ -167,7 +167,7 @@ def test_pair_list_grows_when_blocks_crowd(free_params):
     model = BlockModel(x, y, np.ones(x.size), free_params)
     n_entries = int(model._nlist[0])
     assert n_entries > x.size + 16  # more than the list held at first: it had to grow
-    bonded = set(zip(model._bonds[0].tolist(), model._bonds[1].tolist(), strict=True))
+    bonded = set(zip(*(b.tolist() for b in model.bonds()[:2]), strict=True))
     r_list = free_params.cutoff * (1 + CUTOFF_TOLERANCE) + SKIN_FRACTION * free_params.spacing
     owner = np.repeat(np.arange(x.size), np.diff(model._nbr_ptr))
     entries = list(zip(owner.tolist(), model._nbr_j[:n_entries].tolist(), strict=True))

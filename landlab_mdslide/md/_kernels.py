@@ -36,11 +36,12 @@ Layout of the bookkeeping arrays (int64 unless noted):
               length: a drag deceleration ``turbulence * |v|^2``; 0 is Coulomb friction),
               ``mu_dyn_dry, mu_dyn_wet`` (the block's own dynamic friction, dry and fully
               wet, carried with it; negative: the zone's ``mu_d, mu_dlow``)
-bonds         ``bond_i < bond_j`` (int32, sorted by ``(i, j)``), ``bond_rest`` (float64),
-              ``bond_alive`` (uint8: 1 intact, 0 broken), ``out_ptr`` (int32, n + 1: block
-              ``i``'s bonds to higher blocks are ``out_ptr[i]:out_ptr[i + 1]``), ``in_ptr``,
-              ``in_id`` (int32: the ids of its bonds to lower blocks are
-              ``in_id[in_ptr[i]:in_ptr[i + 1]]``)
+bonds         ``bond_i < bond_j`` (int32, sorted by ``(i, j)``), ``rest_kind`` (uint16 or
+              int32: the bond's rest length is ``rest_table[rest_kind]``), ``bond_alive``
+              (uint8: 1 intact, 0 broken), ``out_ptr`` (int32, n + 1: block ``i``'s bonds to
+              higher blocks are ``out_ptr[i]:out_ptr[i + 1]``), ``in_ptr``, ``in_id`` (int32:
+              the ids of its bonds to lower blocks are ``in_id[in_ptr[i]:in_ptr[i + 1]]``),
+              ``rest_table`` (float64: the distinct rest lengths)
 neighbours    ``nbr_ptr`` (int32, n + 1), ``nbr_j`` (int32): per block, the other blocks
               within the list range that are not intact bonds (both directions)
 ``surf``      float64, shape (nx, ny, 9): the zones' layers (:data:`~.surface.LAYERS`),
@@ -396,7 +397,9 @@ def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, 
     and the first bond whose blocks are closer than ``min_distance`` (-1: none; the pass
     stops there).
     """
-    bond_i, bond_j, bond_rest, bond_alive = bonds[0], bonds[1], bonds[2], bonds[3]
+    bond_i, bond_j, rest_kind, bond_alive, rest_table = (
+        bonds[0], bonds[1], bonds[2], bonds[3], bonds[7]
+    )  # fmt: skip
     spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
         _pair_terms(fparams)
     )
@@ -414,7 +417,7 @@ def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, 
         if r < r_min:
             return broken, m
         inv_r = 1.0 / r
-        rest = bond_rest[m]
+        rest = rest_table[rest_kind[m]]
         scale = min(kscale[i], kscale[j])
         f = pair_force_per_length(inv_r, rest, k * scale, b)
         r_break = r_cut if cutoff_rule else rest * stretch_max
@@ -555,7 +558,8 @@ def _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nb
     """
     n = x.size
     r2max = r_max * r_max
-    bond_i, bond_j, _, bond_alive, out_ptr, in_ptr, in_id = bonds
+    bond_i, bond_j, bond_alive = bonds[0], bonds[1], bonds[3]
+    out_ptr, in_ptr, in_id = bonds[4], bonds[5], bonds[6]
     for a in prange(n):
         i = order[a]
         xi, yi = x[i], y[i]
@@ -627,7 +631,9 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
 @njit(cache=True, error_model="numpy")
 def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
     """Total pair energy: intact bonds about their rest length, other pairs in contact."""
-    bond_i, bond_j, bond_rest, bond_alive = bonds[0], bonds[1], bonds[2], bonds[3]
+    bond_i, bond_j, rest_kind, bond_alive, rest_table = (
+        bonds[0], bonds[1], bonds[2], bonds[3], bonds[7]
+    )  # fmt: skip
     spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
     if fparams[CONTACT_ATTRACTION] == 0.0:
@@ -637,7 +643,10 @@ def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
         if bond_alive[m]:
             i, j = bond_i[m], bond_j[m]
             energy += pair_energy(
-                _norm(x[i] - x[j], y[i] - y[j]), bond_rest[m], k * min(kscale[i], kscale[j]), b
+                _norm(x[i] - x[j], y[i] - y[j]),
+                rest_table[rest_kind[m]],
+                k * min(kscale[i], kscale[j]),
+                b,
             )
     for i in range(x.size):
         for s in range(nbr_ptr[i], nbr_ptr[i + 1]):

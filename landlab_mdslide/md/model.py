@@ -272,6 +272,21 @@ class BlockModel:
         """Number of bonds made at construction."""
         return self._bonds[0].size
 
+    def bonds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Return the bonds made so far as copies: ends ``i < j``, rest length, intact flag.
+
+        Examples
+        --------
+        >>> model = BlockModel.lattice(2, 2, Parameters())
+        >>> i, j, rest, alive = model.bonds()
+        >>> i.tolist(), j.tolist(), alive.tolist()
+        ([0, 0, 0, 1, 1, 2], [1, 2, 3, 2, 3, 3], [1, 1, 1, 1, 1, 1])
+        >>> rest.round(3).tolist()
+        [1.0, 1.0, 1.414, 1.414, 1.0, 1.0]
+        """
+        b = self._bonds
+        return b[0].copy(), b[1].copy(), b[7][b[2]], b[3].copy()
+
     @property
     def n_broken(self) -> int:
         """Bonds broken so far."""
@@ -408,8 +423,8 @@ class BlockModel:
             name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name).copy())
             for name in self._STATE_ARRAYS
         }
-        for k, name in enumerate(_BOND_NAMES):  # the rest of the bond tables follows
-            data[name] = ("bond", self._bonds[k].copy())
+        for name, values in zip(_BOND_NAMES, self.bonds(), strict=True):  # the rest follows
+            data[name] = ("bond", values)
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
         attrs = {
             **self.params.to_attrs(),
@@ -506,7 +521,7 @@ class BlockModel:
             fail("moving flags other than 0 and 1")
         if self._counters[0] != int(self.moving_flags.sum()) or self._clock[0] < 0:
             fail("its counters do not match its blocks")
-        bi, bj, rest, alive = self._bonds[:4]
+        bi, bj, rest, alive = self.bonds()
         if bi.size and not (
             (bi >= 0).all() and (bj < n).all() and (bi < bj).all() and np.isin(alive, (0, 1)).all()
         ):
@@ -620,7 +635,7 @@ class BlockModel:
             return
         keep = ~remove
         new_index = np.cumsum(keep) - 1
-        bi, bj, rest, alive = self._bonds[:4]
+        bi, bj, rest, alive = self.bonds()
         kept = keep[bi] & keep[bj]
         self._bonds = _bond_arrays(
             new_index[bi[kept]], new_index[bj[kept]], rest[kept], alive[kept], int(keep.sum())
@@ -824,7 +839,7 @@ class BlockModel:
             bi, bj, rest = (np.asarray(a) for a in bonds)
             bi, bj = np.minimum(bi, bj).astype(np.int64), np.maximum(bi, bj).astype(np.int64)
             rest = np.asarray(rest, dtype=np.float64)
-        old_i, old_j, old_rest, old_alive = self._bonds[:4]
+        old_i, old_j, old_rest, old_alive = self.bonds()
         self._bonds = _bond_arrays(
             np.concatenate([old_i, bi + n_old]),
             np.concatenate([old_j, bj + n_old]),
@@ -922,7 +937,7 @@ class BlockModel:
         >>> round(model.stable_dt(), 4)  # 8 bonds of k = 4, masses 1: 2 / sqrt(2 * 27.3)
         0.2706
         """
-        bi, bj, rest = self._bonds[0], self._bonds[1], self._bonds[2]
+        bi, bj, rest, _ = self.bonds()
         p = self.params
         scale = np.minimum(
             self._blocks[K.STIFFNESS_SCALE][bi], self._blocks[K.STIFFNESS_SCALE][bj]
@@ -1081,8 +1096,10 @@ def _close_pairs(x, y, r_max):
 def _bond_arrays(bi, bj, rest, alive, n):
     """Build the kernels' bond tables from bonds ``(i, j, rest, alive)`` among ``n`` blocks.
 
-    Returns ``(bond_i, bond_j, bond_rest, bond_alive, out_ptr, in_ptr, in_id)``: the bonds
-    with ``i < j`` sorted by ``(i, j)``, block ``i``'s bonds to higher blocks at
+    Returns ``(bond_i, bond_j, rest_kind, bond_alive, out_ptr, in_ptr, in_id, rest_table)``:
+    the bonds with ``i < j`` sorted by ``(i, j)``, each bond's rest length as an index into
+    the table of the distinct rest lengths (uint16; int32 beyond 65,536 of them: a lattice
+    has a handful, like LAMMPS's bond types), block ``i``'s bonds to higher blocks at
     ``out_ptr[i]:out_ptr[i + 1]`` and the ids of its bonds to lower blocks at
     ``in_id[in_ptr[i]:in_ptr[i + 1]]`` (see ``_kernels``).
     """
@@ -1090,7 +1107,8 @@ def _bond_arrays(bi, bj, rest, alive, n):
     lo, hi = np.minimum(bi, bj), np.maximum(bi, bj)
     order = np.lexsort((hi, lo))
     lo, hi = lo[order], hi[order]
-    rest = np.asarray(rest, np.float64)[order]
+    rest_table, rest_kind = np.unique(np.asarray(rest, np.float64)[order], return_inverse=True)
+    kind_type = np.uint16 if rest_table.size <= 2**16 else np.int32
     alive = np.asarray(alive, np.uint8)[order]
     blocks = np.arange(n + 1)
     out_ptr = np.searchsorted(lo, blocks).astype(np.int32)
@@ -1099,11 +1117,12 @@ def _bond_arrays(bi, bj, rest, alive, n):
     return (
         lo.astype(np.int32),
         hi.astype(np.int32),
-        np.ascontiguousarray(rest),
+        rest_kind.reshape(-1).astype(kind_type),
         np.ascontiguousarray(alive),
         out_ptr,
         in_ptr,
         by_upper.astype(np.int32),
+        np.ascontiguousarray(rest_table),
     )
 
 
