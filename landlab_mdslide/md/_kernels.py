@@ -931,8 +931,9 @@ def _forces_and_update_chunk(
                 fa_x = 0.0
             if fa_y != 0.0 and _is_wall(x[i], y[i] + math.copysign(probe, fa_y), surf, geom):
                 fa_y = 0.0
-        a_x = fa_x / m_star
-        a_y = fa_y / m_star
+        inv_m = 1.0 / m_star
+        a_x = fa_x * inv_m
+        a_y = fa_y * inv_m
         ax[i] = a_x
         ay[i] = a_y
         afr[i] = a_fric
