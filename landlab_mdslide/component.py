@@ -47,6 +47,10 @@ _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
 #: (entrainment, window growth), at least / at most.
 _MIN_ROUND_STEPS, _MAX_ROUND_STEPS = 20, 2000
+#: Values the output fields start from at construction, whatever they held before (stale
+#: values of an earlier run or of another component): trigger time NaN (never), every other
+#: output 0 / False. The factor of safety and the soil water are then computed.
+_OUTPUT_START = {"landslide__trigger_time": np.nan}
 #: Share of the soil-covered core nodes that, unstable with no water at all, draws a warning.
 DRY_UNSTABLE_WARNING_FRACTION = 0.01
 #: A patch whose fastest block stays below this many sticking speeds for ``REST_TIME_S`` of
@@ -174,6 +178,29 @@ class SliderOptions:
         object.__setattr__(self, "entrainment", bool(self.entrainment))
 
 
+def _flat_lattice_bond_sum(dx, dy, blocks_per_cell):
+    """Return ``sum_j R / R_ij`` over the bonds of an interior block seeded on flat ground.
+
+    Blocks sit ``dx / n`` by ``dy / n`` apart (``n = blocks_per_cell``) and bond to every
+    block within ``sqrt(2) R``, ``R = min(dx, dy) / n`` (:func:`.patches.bond_range` on a
+    level plane).
+
+    Examples
+    --------
+    >>> round(_flat_lattice_bond_sum(10.0, 10.0, 1), 6)  # 4 at R, 4 at sqrt(2) R
+    6.828427
+    >>> _flat_lattice_bond_sum(10.0, 20.0, 2)  # only the 2 neighbours along x are in range
+    2.0
+    """
+    sx, sy = dx / blocks_per_cell, dy / blocks_per_cell
+    spacing = min(sx, sy)
+    reach = math.sqrt(2.0) * spacing * (1.0 + 1e-9)
+    i, j = np.meshgrid(np.arange(-2, 3), np.arange(-2, 3), indexing="ij")
+    distance = np.hypot(i * sx, j * sy).ravel()
+    bonded = (distance > 0) & (distance <= reach)
+    return float(np.sum(spacing / distance[bonded]))
+
+
 def _real(name, value):
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise ValueError(f"{name} must be a finite number, got {value!r}")
@@ -205,6 +232,13 @@ class MDShallowLandslider(Component):
     Closed nodes (and nodata, which Landlab closes) are walls that blocks never enter; open
     boundary nodes are outlets where soil leaves the grid (``exported_volume``). Gradients
     use valid neighbours only. See ``docs/component.md``.
+
+    The constructor checks the grid as every :meth:`run_one_step` does (and a given
+    ``md_dt_s`` against the bonds' stability limit): a grid or option it refuses raises
+    ``ValueError`` or ``FieldError`` and leaves the grid as it was. Output fields already on
+    the grid must have their declared dtype (``FieldError`` otherwise) and are reset to the
+    start values: ``landslide__trigger_time`` NaN (never), the other outputs 0 / False, then
+    the factor of safety and the soil water of the start. Input fields are not touched.
 
     Parameters
     ----------
@@ -252,7 +286,9 @@ class MDShallowLandslider(Component):
     md_dt_s : float, optional
         Block-model step; default ``0.05 sqrt(rho_min A / E)`` with ``A`` a block's
         horizontal area: stable for every block whatever its depth (its bonds are as thin
-        as it is), at most 0.05 s.
+        as it is), at most 0.05 s. A given step at or above the stability limit of the bonds
+        on flat ground (about 0.54 sqrt(rho_min A / E) on square cells, ten times the
+        default) raises ``ValueError`` at construction.
     update_topography : bool, optional
         Add the soil moved by the slides to ``topographic__elevation``. Default: True when the
         grid has ``bedrock__elevation`` (soil models such as ``DepthDependentDiffuser`` rebuild
@@ -616,16 +652,17 @@ class MDShallowLandslider(Component):
                 FutureWarning,
                 stacklevel=2,
             )
+        super().__init__(grid)
+        # the checks of run_one_step, before anything is written: a grid it would refuse is
+        # refused here, with the same message, and left as it was
+        self._infiltration_last = None
+        self._warned: set[str] = set()
+        self._check_inputs()
+        self._md_dt_s = self._stable_md_dt()  # a given step beyond the bonds' limit raises
         from .ensemble import _client
 
         self._client = _client(client)[0]
-        super().__init__(grid)
-        created = [
-            n for n in self._info if "out" == self._info[n]["intent"] and n not in grid.at_node
-        ]
-        self.initialize_output_fields()
-        if "landslide__trigger_time" in created:
-            grid.at_node["landslide__trigger_time"][:] = np.nan
+        self._start_output_fields()
         n = grid.number_of_nodes
         self._time_s = 0.0
         self._water_m = np.zeros(n)  # water the soil holds per node (m)
@@ -635,19 +672,15 @@ class MDShallowLandslider(Component):
         self._routing = None  # sw.Routing, and the elevation it was made on
         self._routing_elevation = None
         self._ledger = SoilLedger.start(grid.at_node["soil__depth"])
-        self._infiltration_last = None
         self._sources_done = False
         self._released = np.zeros(n, dtype=bool)  # mapped sources, released
         self._patches: list[pt.Patch] = []
         self._n_patches_made = 0
-        self._warned: set[str] = set()
-        self._md_dt_s = self._stable_md_dt()
-        if self._inputs_valid():
-            self._warn_if_fields_override()
-            self._start_antecedent_water()
-            self._write_factor_of_safety()
-            self._write_water()
-            self._warn_if_dry_unstable()
+        self._warn_if_fields_override()
+        self._start_antecedent_water()
+        self._write_factor_of_safety()
+        self._write_water()
+        self._warn_if_dry_unstable()
 
     # ----------------------------------------------------------- properties
 
@@ -770,15 +803,18 @@ class MDShallowLandslider(Component):
     def _field(self, name):
         return self._grid.at_node[name] if name in self._grid.at_node else None
 
-    def _inputs_valid(self) -> bool:
-        try:
-            self._check_inputs()
-        except (ValueError, FieldError):
-            return False
-        return True
-
     def _check_inputs(self):
+        """Refuse fields the component cannot use, before it changes anything.
+
+        The constructor and :meth:`run_one_step` both call it: input fields of a wrong
+        dtype, with non-finite or out-of-range values, nodata markers on open nodes,
+        rain at another location than node or grid, a cumulative infiltration that fell;
+        and output fields already on the grid with another dtype than they are declared
+        with (:meth:`_check_output_fields`). Raises :class:`ValueError` or
+        :class:`~landlab.FieldError` naming the field and the bad value.
+        """
         grid = self._grid
+        self._check_output_fields()
         open_nodes = grid.status_at_node != grid.BC_NODE_IS_CLOSED
         for name in _INOUT_FLOATS + _IN_FLOATS:
             values = self._field(name)
@@ -846,6 +882,49 @@ class MDShallowLandslider(Component):
                     f"{self._infiltration_last[k].item()!r} "
                     "at the last step"
                 )
+
+    def _output_names(self):
+        return tuple(name for name, info in self._info.items() if info["intent"] == "out")
+
+    def _check_output_fields(self):
+        """Refuse output fields on the grid that the component cannot write as declared.
+
+        An output field must have the dtype of ``_info`` (float64 for the float fields,
+        bool for the masks) and one value per node: an int factor of safety would truncate,
+        an int trigger time could not hold NaN (never), a float ``landslide__failed`` could
+        not be or-ed into.
+        """
+        n = self._grid.number_of_nodes
+        for name in self._output_names():
+            values = self._field(name)
+            if values is None:
+                continue
+            declared = np.dtype(self._info[name]["dtype"])
+            if values.dtype != declared:
+                raise FieldError(
+                    f"{name} is an output of {self._name}, declared {declared}, and the grid "
+                    f"holds it as {values.dtype}: remove it (grid.at_node.pop({name!r})) or "
+                    f"add it with dtype={declared.name}"
+                )
+            if values.shape != (n,):
+                raise FieldError(
+                    f"{name} is an output of {self._name} and must hold one value per node "
+                    f"(shape ({n},)), got shape {values.shape}"
+                )
+
+    def _start_output_fields(self):
+        """Create the output fields, or reset those already there to the start values.
+
+        Stale values (an earlier run, another component) would otherwise leak in: a zero
+        ``landslide__trigger_time`` reads as "triggered at t = 0", a NaN displacement never
+        counts as failed. Start values: ``landslide__trigger_time`` NaN (never), every other
+        output 0 (False for the masks); the factor of safety and the soil water are written
+        next. Input fields are not touched.
+        """
+        self.initialize_output_fields()
+        at = self._grid.at_node
+        for name in self._output_names():
+            at[name].fill(_OUTPUT_START.get(name, 0))
 
     def _check_mass_wasting_id(self):
         ids = self._field("mass__wasting_id")
@@ -1073,14 +1152,56 @@ class MDShallowLandslider(Component):
             pt.grow(patch, terrain, patch.window)
             pt.soak(patch, self._water_m)
 
-    def _stable_md_dt(self):
+    def _lightest_density(self):
+        """Return the lowest soil density (kg/m3) of the core nodes, where blocks are seeded."""
         o = self._options
-        if o.md_dt_s is not None:
-            return o.md_dt_s
         density = self._node_param("soil__density", o.soil_density)[self._grid.core_nodes]
         density = density[np.isfinite(density) & (density > 0)]
-        rho_min = float(density.min()) if density.size else o.soil_density
+        return float(density.min()) if density.size else o.soil_density
+
+    def _md_dt_limit(self):
+        """Return the largest block-model step the bonds of a patch on flat ground allow (s).
+
+        :meth:`BlockModel.stable_dt <landlab_mdslide.md.BlockModel.stable_dt>`'s bound
+        ``2 / sqrt(2 max_i sum_j k_ij / m_i)`` with the blocks :mod:`.patches` seeds: bond
+        stiffness ``k_ij = E R s_ij / R_ij`` (stiffness ``E R``, exponent 1, ``s_ij`` the
+        thinner soil thickness ``h cos(alpha)``) and mass ``m_i = rho_i h_i A``, ``A = dx dy
+        / n^2``. The depth cancels: ``sum_j k_ij / m_i <= E cos(alpha) / (rho_i A) sum_j R /
+        R_ij``, largest for the lightest soil on flat ground, where an interior block of a
+        patch reaches it (on square cells no slope is stiffer, its bonds being longer along
+        the plane). A step at or above it blows up on flat ground; a stiffer geometry (a
+        ``topographic__slope`` field far from the surface's gradient, contacts made later)
+        is caught by the block model when the patch is seeded, before the grid changes.
+        """
+        o, grid = self._options, self._grid
+        area = grid.dx * grid.dy / o.blocks_per_cell**2
+        bonds = _flat_lattice_bond_sum(grid.dx, grid.dy, o.blocks_per_cell)
+        omega2 = 2.0 * o.youngs_modulus_pa * bonds / (self._lightest_density() * area)
+        return 2.0 / math.sqrt(omega2)
+
+    def _stable_md_dt(self):
+        """Return the block-model step: the given ``md_dt_s``, checked, or the automatic one.
+
+        The automatic step ``min(0.05, 0.05 sqrt(rho_min A / E))`` is about a tenth of
+        :meth:`_md_dt_limit` on square cells. A given step at or above that limit raises
+        :class:`ValueError`.
+        """
+        o = self._options
+        if o.md_dt_s is not None:
+            limit = self._md_dt_limit()
+            if not o.md_dt_s < limit:
+                raise ValueError(
+                    f"md_dt_s = {o.md_dt_s!r} is beyond the stability limit {limit:.4g} s of "
+                    f"the block bonds (youngs_modulus_pa = {o.youngs_modulus_pa!r}, lightest "
+                    f"soil density {self._lightest_density():.4g} kg/m3, "
+                    f"blocks_per_cell = {o.blocks_per_cell}, cells {self._grid.dx:g} x "
+                    f"{self._grid.dy:g} m): the block model would blow up; use "
+                    f"md_dt_s < {limit:.4g}, leave it unset (automatic), or a lower "
+                    "youngs_modulus_pa"
+                )
+            return o.md_dt_s
         area = self._grid.dx * self._grid.dy / o.blocks_per_cell**2
+        rho_min = self._lightest_density()
         return min(0.05, 0.05 * math.sqrt(rho_min * area / o.youngs_modulus_pa))
 
     # ---------------------------------------------------------------- screen

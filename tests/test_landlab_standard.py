@@ -21,12 +21,18 @@ def test_component_info_unit_agnostic():
     assert Comp._unit_agnostic in (True, False)
 
 
+#: Inputs for which zero is not a valid value: the constructor refuses them, as Landlab's own
+#: check skips components that cannot be built on all-zero inputs; these get ones instead.
+NONZERO_INPUTS = {"soil__density", "soil__saturated_hydraulic_conductivity"}
+
+
 def test_component_output_fields():
     grid = RasterModelGrid((10, 10))
     for name, meta in Comp._info.items():
         if meta["intent"].startswith("in"):
             at = meta["mapping"]
-            grid.add_field(name, np.zeros(grid.size(at), dtype=meta["dtype"]), at=at)
+            fill = np.ones if name in NONZERO_INPUTS else np.zeros
+            grid.add_field(name, fill(grid.size(at), dtype=meta["dtype"]), at=at)
     Comp(grid)
     for name, meta in Comp._info.items():
         if meta["intent"].endswith("out") and not meta["optional"]:
