@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 import warnings
 from dataclasses import asdict, dataclass
@@ -15,6 +16,7 @@ from . import patches as pt
 from . import soil_water as sw
 from .burst import burst
 from .ledger import SoilLedger
+from .md import _kernels as K
 from .state import read_state, write_state
 from .terrain import valid_nodes
 
@@ -210,6 +212,14 @@ def _real(name, value):
     return value
 
 
+def _read_only(name, component):
+    return (
+        f"{name} is read-only (flags.writeable is False) and {component} writes it: make it "
+        f"writeable (grid.at_node[{name!r}].flags.writeable = True) or replace it with a "
+        "writeable copy"
+    )
+
+
 class MDShallowLandslider(Component):
     """Rainfall-triggered shallow landslides as blocks sliding on the slope's tangent plane.
 
@@ -239,6 +249,19 @@ class MDShallowLandslider(Component):
     the grid must have their declared dtype (``FieldError`` otherwise) and are reset to the
     start values: ``landslide__trigger_time`` NaN (never), the other outputs 0 / False, then
     the factor of safety and the soil water of the start. Input fields are not touched.
+
+    A step is all or nothing: besides the inputs, the fields it writes must be on the grid,
+    writeable and of their declared dtype (``FieldError`` naming the field otherwise, before
+    anything changes), and an error raised later in the step leaves the grid's fields and the
+    component as they were before the call.
+
+    Other components may change ``soil__depth`` between steps (a soil model, the user). The
+    next step takes the change in as an *external* change, booked apart from the slides'
+    erosion and deposition (``external_soil_volume``; :mod:`landlab_mdslide.ledger`): a
+    removal takes the soil in the grid first, then the soil of the blocks standing on the
+    node (thinned, or taken out when nothing is left), so removed soil stays removed and
+    ``soil__depth`` never goes negative; ``sum(soil__depth) dx dy + exported_volume -
+    external_soil_volume`` stays the soil volume of the start.
 
     Parameters
     ----------
@@ -702,6 +725,22 @@ class MDShallowLandslider(Component):
         return self._ledger.exported_dissolved_m3 + exported
 
     @property
+    def external_soil_volume(self) -> float:
+        """Net soil volume (m3) that other components or the user put into ``soil__depth``.
+
+        Positive where they added soil, negative where they removed it, since the component
+        was made, including a change made since the last step (taken in at the next one).
+        Such a change is not landslide erosion or deposition: it is booked apart
+        (:mod:`landlab_mdslide.ledger`), and a removal from a node whose soil blocks carry
+        thins those blocks, so that at any time ``sum(soil__depth) dx dy + exported_volume -
+        external_soil_volume`` is the soil volume at the start, to round-off.
+        """
+        cell = self._grid.dx * self._grid.dy
+        ledger = self._ledger
+        pending = ledger.pending_m3(self._grid.at_node["soil__depth"], cell)
+        return float(ledger.external_change_m.sum() * cell) + pending
+
+    @property
     def entrained_volume(self) -> float:
         """Soil volume (m3) that moving blocks mobilised outside the released areas."""
         return self._ledger.entrained_m3
@@ -756,6 +795,15 @@ class MDShallowLandslider(Component):
     def run_one_step(self, dt):
         """Advance by ``dt`` seconds: wet and drain, screen, release, slide, write back.
 
+        All or nothing: the inputs and the fields the step writes are checked before
+        anything changes (a ``ValueError`` or ``FieldError`` naming the field), and an error
+        raised later in the step (a burst that fails, an interrupt) puts the grid fields the
+        step writes and the component's clock, water, ledger and patches back as they were
+        before the call, then propagates.
+
+        Soil that other components changed since the last step is taken in first
+        (:meth:`_take_in_soil`): removed soil stays removed, also where blocks carried it.
+
         Parameters
         ----------
         dt : float
@@ -766,18 +814,26 @@ class MDShallowLandslider(Component):
         ):
             raise ValueError(f"dt must be a finite number of seconds > 0, got {dt!r}")
         dt = float(dt)
-        self._check_inputs()  # nothing changes before the inputs are known to be good
-        self._warn_if_fields_override()
+        self._check_inputs(step=True)  # nothing changes before the inputs are known to be good
+        saved = self._save_step_state()
+        try:
+            self._warn_if_fields_override()
+            self._step(dt)
+        except BaseException:
+            self._restore_step_state(saved)
+            raise
+
+    def _step(self, dt):
         rate = self._water_rate(dt)
-        cell = self._grid.dx * self._grid.dy
         depth = self._grid.at_node["soil__depth"]
-        self._ledger.take_in(depth, cell)
+        self._take_in_soil(depth)
         self._infiltration_last = self._infiltration_now()
         o = self._options
         if o.hydrology == "paper":
             water_end = self._water_m + rate * dt
             block_rate = rate
             core = self._grid.core_nodes
+            cell = self._grid.dx * self._grid.dy
             self._water_balance.in_m3 += float(rate[core].sum() * dt * cell)
         else:
             self._drain(rate, dt, depth)
@@ -798,23 +854,122 @@ class MDShallowLandslider(Component):
         self._dissolve_rested()
         self._write_water()
 
+    #: component state a step does not change, or only replaces (never mutates in place)
+    _STEP_SHARED = ("_grid", "_client", "_options", "_routing", "_routing_elevation")
+
+    def _written_fields(self):
+        """Names of the grid fields a step writes (at node)."""
+        names = ["soil__depth", *self._output_names()]
+        if self._options.update_topography:
+            names.append("topographic__elevation")
+        return names
+
+    def _save_step_state(self):
+        """Copy what a step may change: the fields it writes, the component's own state."""
+        at = self._grid.at_node
+        fields = {name: at[name].copy() for name in self._written_fields()}
+        state = {k: v for k, v in vars(self).items() if k not in self._STEP_SHARED}
+        shared = {k: v for k, v in vars(self).items() if k in self._STEP_SHARED}
+        return fields, copy.deepcopy(state), shared
+
+    def _restore_step_state(self, saved):
+        """Put the grid fields and the component back as :meth:`_save_step_state` found them.
+
+        The fields are written in place (their arrays stay the grid's, and the user's).
+        """
+        fields, state, shared = saved
+        at = self._grid.at_node
+        for name, values in fields.items():
+            if name in at and at[name].shape == values.shape and at[name].flags.writeable:
+                at[name][...] = values
+        for name in [k for k in vars(self) if k not in state and k not in shared]:
+            delattr(self, name)  # made by the failed step
+        vars(self).update(state)
+        vars(self).update(shared)
+
+    # ------------------------------------------------------- external soil
+
+    def _take_in_soil(self, depth):
+        """Take in what other components did to ``soil__depth`` since the last write-back.
+
+        The change goes to the ledger as an external change (not landslide erosion or
+        deposition). Where a removal exceeds the soil the grid holds outside blocks, the rest
+        comes out of the blocks standing on the node, all of them by the same fraction of
+        their soil: the slide sets that part down there first (booked as a dissolved
+        patch's: the slide's erosion at their origin, its deposition here) and the other
+        component then takes it from the grid. Blocks left with no soil are taken out of
+        their patch; the others are thinned (mass, drag and bond thickness with their soil),
+        so ``soil__depth`` never goes negative.
+        """
+        ledger = self._ledger
+        cell = self._grid.dx * self._grid.dy
+        short = ledger.shortfall(depth)
+        if self._patches and short.any():
+            terrain = self._terrain()
+            arrived = ledger.carried(self._patches, terrain, cell)[0]
+            share = np.zeros_like(arrived)
+            np.divide(short, arrived, out=share, where=(arrived > 0) & (short > 0))
+            share[(arrived > 0) & (short > 0) & (np.asarray(depth) <= 0)] = 1.0
+            share = np.minimum(share, 1.0)
+            share[share > 1.0 - 1e-12] = 1.0  # nothing left to speak of: the whole block
+            for patch in list(self._patches):
+                under = patch.nodes_under(terrain)
+                on = (under >= 0) & (terrain.kind[np.maximum(under, 0)] == cp.GROUND)
+                taken = np.zeros(patch.model.n_blocks)
+                taken[on] = share[under[on]]
+                if taken.any():
+                    self._thin_blocks(patch, taken, under)
+        ledger.take_in(depth, cell)
+
+    def _thin_blocks(self, patch, share, under):
+        """Take the fraction ``share`` of each block's soil out of ``patch`` (set down first).
+
+        Blocks whose whole soil is taken leave the patch (their motion recorded, as blocks
+        that leave through an outlet); the others keep ``1 - share`` of their soil, mass,
+        drag and bond thickness (their Voellmy drag, inverse to the thickness, grows).
+        """
+        cell = self._grid.dx * self._grid.dy
+        taken = share > 0
+        self._ledger.set_down(
+            patch, taken, under[taken], patch.volume_m3[taken] * share[taken], cell
+        )
+        thin = taken & (share < 1.0)
+        if thin.any():
+            keep = 1.0 - share[thin]
+            patch.volume_m3[thin] *= keep
+            model = patch.model
+            blocks = model._blocks
+            for row in (K.MASS, K.DRAG, K.STIFFNESS_SCALE):
+                blocks[row, thin] *= keep
+            blocks[K.TURBULENCE, thin] /= keep
+            model.set_positions(model.x.copy(), model.y.copy())  # forces of the new masses
+        gone = share >= 1.0
+        if gone.any():
+            self._take_out(patch, gone)
+
     # -------------------------------------------------------------- inputs
 
     def _field(self, name):
         return self._grid.at_node[name] if name in self._grid.at_node else None
 
-    def _check_inputs(self):
+    def _check_inputs(self, step=False):
         """Refuse fields the component cannot use, before it changes anything.
 
-        The constructor and :meth:`run_one_step` both call it: input fields of a wrong
-        dtype, with non-finite or out-of-range values, nodata markers on open nodes,
-        rain at another location than node or grid, a cumulative infiltration that fell;
-        and output fields already on the grid with another dtype than they are declared
-        with (:meth:`_check_output_fields`). Raises :class:`ValueError` or
+        The constructor and :meth:`run_one_step` (``step=True``) both call it: input fields
+        of a wrong dtype, with non-finite or out-of-range values, nodata markers on open
+        nodes, rain at another location than node or grid, a cumulative infiltration that
+        fell; fields the component writes that are read-only; and output fields already on
+        the grid with another dtype or shape than they are declared with, or, at a step,
+        missing (:meth:`_check_output_fields`). Raises :class:`ValueError` or
         :class:`~landlab.FieldError` naming the field and the bad value.
         """
         grid = self._grid
-        self._check_output_fields()
+        self._check_output_fields(required=step)
+        for name in _INOUT_FLOATS:
+            values = self._field(name)
+            writes = name == "soil__depth" or self._options.update_topography
+            if values is not None and writes and not values.flags.writeable:
+                raise FieldError(_read_only(name, self._name))
         open_nodes = grid.status_at_node != grid.BC_NODE_IS_CLOSED
         for name in _INOUT_FLOATS + _IN_FLOATS:
             values = self._field(name)
@@ -886,18 +1041,26 @@ class MDShallowLandslider(Component):
     def _output_names(self):
         return tuple(name for name, info in self._info.items() if info["intent"] == "out")
 
-    def _check_output_fields(self):
+    def _check_output_fields(self, required=False):
         """Refuse output fields on the grid that the component cannot write as declared.
 
         An output field must have the dtype of ``_info`` (float64 for the float fields,
-        bool for the masks) and one value per node: an int factor of safety would truncate,
-        an int trigger time could not hold NaN (never), a float ``landslide__failed`` could
-        not be or-ed into.
+        bool for the masks), one value per node, and be writeable: an int factor of safety
+        would truncate, an int trigger time could not hold NaN (never), a float
+        ``landslide__failed`` could not be or-ed into. With ``required`` (at a step: the
+        constructor made them all) every output must be on the grid.
         """
         n = self._grid.number_of_nodes
         for name in self._output_names():
             values = self._field(name)
             if values is None:
+                if required:
+                    declared = np.dtype(self._info[name]["dtype"])
+                    raise FieldError(
+                        f"{name} is an output of {self._name} and is not on the grid (removed "
+                        f"since the component was made?): add it back, e.g. "
+                        f"grid.add_zeros({name!r}, at='node', dtype={declared.name})"
+                    )
                 continue
             declared = np.dtype(self._info[name]["dtype"])
             if values.dtype != declared:
@@ -911,6 +1074,8 @@ class MDShallowLandslider(Component):
                     f"{name} is an output of {self._name} and must hold one value per node "
                     f"(shape ({n},)), got shape {values.shape}"
                 )
+            if not values.flags.writeable:
+                raise FieldError(_read_only(name, self._name))
 
     def _start_output_fields(self):
         """Create the output fields, or reset those already there to the start values.
@@ -1544,15 +1709,23 @@ class MDShallowLandslider(Component):
         under = patch.nodes_under(terrain)
         leaving = (under < 0) | (terrain.kind[np.maximum(under, 0)] == cp.OUTLET)
         if leaving.any():
-            self._record_motion(patch, leaving)
             self._ledger.export(patch, leaving, self._grid.dx * self._grid.dy)
-            X, Y = patch.map_positions()
-            moved = np.hypot(X - patch.x0_map, Y - patch.y0_map)
-            patch.gone_origin = np.concatenate([patch.gone_origin, patch.origin[leaving]])
-            patch.gone_moved_m = np.concatenate([patch.gone_moved_m, moved[leaving]])
-            pt.drop(patch, leaving)
-            if patch.model.n_blocks == 0:
-                self._patches.remove(patch)
+            self._take_out(patch, leaving)
+
+    def _take_out(self, patch, leaving):
+        """Take the blocks ``leaving`` out of ``patch``, their motion recorded first.
+
+        Their origins' displacement keeps counting them (``gone_origin``); a patch left with
+        no block is removed. The caller books their soil.
+        """
+        self._record_motion(patch, leaving)
+        X, Y = patch.map_positions()
+        moved = np.hypot(X - patch.x0_map, Y - patch.y0_map)
+        patch.gone_origin = np.concatenate([patch.gone_origin, patch.origin[leaving]])
+        patch.gone_moved_m = np.concatenate([patch.gone_moved_m, moved[leaving]])
+        pt.drop(patch, leaving)
+        if patch.model.n_blocks == 0:
+            self._patches.remove(patch)
 
     def _grow_to_blocks(self, patch, terrain):
         under = patch.nodes_under(terrain)

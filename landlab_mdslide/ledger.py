@@ -2,13 +2,30 @@
 
 Soil is either in the grid (``base_m``, per node, vertical depth) or carried by a block of an
 active patch, or exported (it left through an outlet). A seeded node hands all its soil to its
-blocks; a dissolved patch hands its blocks' soil to the nodes they stand on. What other
-components did to ``soil__depth`` between two steps is taken in as it is.
+blocks; a dissolved patch hands its blocks' soil to the nodes they stand on.
+
+What other components (or the user) did to ``soil__depth`` between two steps is an
+*external change*, taken in at the start of the next step (:meth:`SoilLedger.take_in`) and
+booked in :attr:`SoilLedger.external_change_m`, never as landslide erosion or deposition. The
+soil ``soil__depth`` shows at a node is the node's column: the soil in the grid there plus the
+soil of the blocks standing on it. A removal takes the grid's soil first; what it takes beyond
+that comes out of the blocks standing on the node (the component thins them, or takes them
+out when nothing is left), as if the slide had first set that part of them down there
+(:meth:`SoilLedger.set_down`: booked as the slide's erosion at the blocks' origin and
+deposition at the node, as a dissolved patch is) and the other component had then removed it
+from the grid. So, at every node and at any time::
+
+    soil__depth - soil__depth at the start
+        = landslide__cumulative_deposition - landslide__cumulative_erosion
+          + external_change_m (+ the change not yet taken in)
+
+and over the grid ``sum(soil__depth) dx dy + exported = sum(soil__depth at the start) dx dy
++ external volume``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -29,6 +46,8 @@ class SoilLedger:
     >>> ledger.take_in(np.array([1.0, 1.0, 1.0, 1.5]))  # a diffuser added 0.5 m at node 3
     >>> ledger.base_m.tolist()  # nodes 1 and 2 still gave their soil to blocks
     [1.0, 0.0, 0.0, 1.5]
+    >>> ledger.external_change_m.tolist()  # booked as an external change, not a slide's
+    [0.0, 0.0, 0.0, 0.5]
     """
 
     base_m: np.ndarray  # soil in the grid, not carried by any block
@@ -37,7 +56,16 @@ class SoilLedger:
     slide_change_m: np.ndarray  # net change by all slides so far (for the topography)
     exported_dissolved_m3: float = 0.0
     entrained_m3: float = 0.0
-    unbooked_m3: float = 0.0  # soil other components took from nodes whose soil was in blocks
+    #: removals that found no soil to take, neither in the grid nor in blocks on ``GROUND``
+    #: (round-off, or a node's status changed under blocks): clamped at no soil, not booked
+    unbooked_m3: float = 0.0
+    #: net soil depth (m) other components or the user added (+) or removed (-) per node,
+    #: taken in at the starts of the steps
+    external_change_m: np.ndarray = field(default=None)
+
+    def __post_init__(self):
+        if self.external_change_m is None:
+            self.external_change_m = np.zeros(np.shape(self.base_m))
 
     @classmethod
     def start(cls, depth_m):
@@ -57,18 +85,50 @@ class SoilLedger:
         n = depth.size
         return cls(depth.copy(), depth.copy(), np.zeros(n), np.zeros(n))
 
-    def take_in(self, depth_m, cell_area_m2=1.0):
-        """Soil changed by other components since the last write (diffusion, production).
+    def shortfall(self, depth_m):
+        """Soil depth (m) per node that an external change took beyond the grid's soil.
 
-        Where blocks carry a node's soil, the grid holds none of it: another component
-        cannot take it away. What it tried to remove there is not booked (the change is
-        clamped at no soil) and is counted in :attr:`unbooked_m3`.
+        Where ``depth_m`` (``soil__depth`` now) is less than the soil the grid holds outside
+        blocks, the rest of the removal must come out of the blocks standing on the node.
         """
-        self.base_m += depth_m - self.written_m
+        return np.maximum(-(self.base_m + (np.asarray(depth_m) - self.written_m)), 0.0)
+
+    def set_down(self, patch, blocks, under, volume_m3, cell_area_m2):
+        """Set down ``volume_m3`` of ``blocks`` of ``patch`` on the nodes ``under`` (the slide).
+
+        As a dissolved patch does, for part of some blocks' soil: the node gets it in the
+        grid, booked as the slide's deposition there and erosion at the blocks' origin. The
+        caller takes that volume off the blocks (before an external removal takes it from
+        the grid).
+        """
+        depth = np.asarray(volume_m3, dtype=float) / cell_area_m2
+        np.add.at(self.base_m, under, depth)
+        np.add.at(self.dissolved_change_m, under, depth)
+        np.subtract.at(self.dissolved_change_m, patch.origin[blocks], depth)
+
+    def take_in(self, depth_m, cell_area_m2=1.0):
+        """Book soil changed by other components since the last write (diffusion, production).
+
+        The change ``depth_m - written_m`` goes to the grid's soil and to
+        :attr:`external_change_m`. A removal beyond the grid's soil must first have been
+        set down from the blocks standing there (:meth:`shortfall`, :meth:`set_down`); what
+        is still missing then (no block there to take it from) is clamped at no soil,
+        counted in :attr:`unbooked_m3` and not booked.
+        """
+        depth = np.asarray(depth_m, dtype=float)
+        change = depth - self.written_m
+        self.base_m += change
         short = np.minimum(self.base_m, 0.0)
         if short.any():
             self.unbooked_m3 -= float(short.sum() * cell_area_m2)
             self.base_m -= short
+            change = change - short
+        self.external_change_m += change
+        self.written_m = depth.copy()
+
+    def pending_m3(self, depth_m, cell_area_m2):
+        """Return the external change (m3) made since the last write, not yet taken in."""
+        return float(np.sum(np.asarray(depth_m, dtype=float) - self.written_m) * cell_area_m2)
 
     def hand_to_blocks(self, nodes, cell_area_m2, entrained=False):
         """Seeded ``nodes`` give all their soil to their blocks."""

@@ -51,6 +51,8 @@ from .md import BlockModel
 from .patches import Patch
 
 _LEDGER_ARRAYS = ("base_m", "written_m", "dissolved_change_m", "slide_change_m")
+#: Ledger arrays newer files hold; a file without them loads them as zeros.
+_LEDGER_ARRAYS_SINCE_0_2 = ("external_change_m",)
 _PATCH_ARRAYS = ("origin", "volume_m3", "area_m2", "x0_map", "y0_map", "displacement_before")
 _GONE_ARRAYS = ("gone_origin", "gone_moved_m")
 _FRAME = ("origin_x", "origin_y", "dir_x", "dir_y", "cos_slope")
@@ -128,7 +130,10 @@ def _write_groups(component, path):
     infiltration_last = component._infiltration_last
     ledger = component._ledger
     comp_ds = xr.Dataset(
-        {name: ("node", getattr(ledger, name)) for name in _LEDGER_ARRAYS}
+        {
+            name: ("node", getattr(ledger, name))
+            for name in _LEDGER_ARRAYS + _LEDGER_ARRAYS_SINCE_0_2
+        }
         | {name: ("node", getattr(component, f"_{name}")) for name in _WATER_ARRAYS}
         | {"released": ("node", component._released.astype(np.int8))}
         | (
@@ -475,6 +480,9 @@ def _check_layout(path, content):
         raise _inconsistent(path, "grid/status_at_node holds values that are no node status")
     for name in (*_LEDGER_ARRAYS, *_WATER_ARRAYS, "released"):
         _var(path, content, "/component/", name, ("node",))
+    for name in _LEDGER_ARRAYS_SINCE_0_2:
+        if name in content["/component/"]["vars"]:
+            _var(path, content, "/component/", name, ("node",))
     for name in _COMPONENT_ATTRS:
         _attr(path, content, "/component/", name)
     try:
@@ -597,6 +605,9 @@ def _build(cls, nc):
     ledger = component._ledger
     for name in _LEDGER_ARRAYS:
         setattr(ledger, name, c[name].values.copy())
+    for name in _LEDGER_ARRAYS_SINCE_0_2:
+        values = c[name].values.copy() if name in c else np.zeros(ledger.base_m.shape)
+        setattr(ledger, name, values)
     for name in _WATER_ARRAYS:
         setattr(component, f"_{name}", c[name].values.copy())
     component._water_balance = sw.WaterBalance(**json.loads(c.attrs["water_balance"]))
