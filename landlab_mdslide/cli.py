@@ -9,10 +9,96 @@
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import pathlib
+import re
 import sys
 
 import numpy as np
+
+#: Seconds to wait for a ``--scheduler`` to answer (Dask's own default is 30).
+CONNECT_TIMEOUT_S = 5
+
+#: ``host:port`` or ``tcp://host:port`` (also tls, ucx, ws, wss; ``[::1]`` for IPv6 hosts).
+_ADDRESS = re.compile(r"(?:(?:tcp|tls|ucx|wss?)://)?(?:\[[0-9A-Fa-f:.]+\]|[\w.-]+):(\d{1,5})")
+
+
+class _Parser(argparse.ArgumentParser):
+    """A user error is one line on stderr, ``mdslide run: error: ...``, and exit status 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {' '.join(str(message).split())}\n")
+
+
+def _number(kind, low, *, above=False, note=""):
+    """Make an argparse ``type``: a finite ``kind`` (int or float) >= ``low`` (> if ``above``)."""
+    word = "an integer" if kind is int else "a number"
+
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not {word}") from None
+        if not (math.isfinite(value) and (value > low if above else value >= low)):
+            bound = f"{'>' if above else '>='} {low}"
+            raise argparse.ArgumentTypeError(f"must be {bound}{note}, got {text}")
+        return value
+
+    return parse
+
+
+_positive = _number(int, 0, above=True)
+_count = _number(int, 0)
+_amount = _number(float, 0)
+
+
+def _unwritable(folder):
+    """Why files cannot be written in ``folder`` (made if missing), or None if they can."""
+    if folder.exists() and not folder.is_dir():
+        return f"{folder} exists and is not a folder"
+    base = next(p for p in (folder, *folder.parents) if p.exists())
+    if not base.is_dir():
+        return f"cannot make {folder}: {base} is a file"
+    if not os.access(base, os.W_OK | os.X_OK):
+        return f"cannot write in {base}"
+    return None
+
+
+def _folder(text):
+    """Check an output folder (argparse ``type``): it exists or can be made, and is writable."""
+    why = _unwritable(pathlib.Path(text))
+    if why:
+        raise argparse.ArgumentTypeError(why)
+    return text
+
+
+def _file(text):
+    """Check an output file path (argparse ``type``): not a folder, in a writable folder."""
+    path = pathlib.Path(text)
+    why = f"{path} is a folder" if path.is_dir() else _unwritable(path.parent)
+    if why:
+        raise argparse.ArgumentTypeError(why)
+    return text
+
+
+def _address(text):
+    """Check a Dask scheduler address (argparse ``type``): ``[tcp://]host:port``."""
+    match = _ADDRESS.fullmatch(text)
+    if not match or not 0 < int(match.group(1)) < 65536:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a scheduler address like tcp://host:8786 or host:8786"
+        )
+    return text
+
+
+def _check_recording(args):
+    """ValueError unless ``--record-every`` fits in ``--steps`` (one record at least)."""
+    if args.record_every > args.steps:
+        raise ValueError(
+            f"--record-every {args.record_every} is more than --steps {args.steps}: "
+            "nothing would be recorded"
+        )
 
 
 def _paper(args) -> int:
@@ -24,11 +110,12 @@ def _paper(args) -> int:
     from . import plot
     from .md import PAPER, BlockModel
 
+    _check_recording(args)
     params = PAPER.replace(viscosity=args.viscosity)
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     model = BlockModel.lattice(args.nx, args.ny, params, seed=args.seed)
     ds = model.run(args.steps, record_every=args.record_every, progress=None)
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
     ds.to_netcdf(out / "paper_run.nc")
 
     fig, axes = plt.subplots(3, 1, figsize=(10, 9), constrained_layout=True)
@@ -92,8 +179,11 @@ def _with_client(args, job):
     Serially with ``--workers 0``, on ``--scheduler``, or on a LocalCluster of ``--workers``
     single-threaded processes.
     """
-    if args.scheduler or args.workers == 0:
-        return job(args.scheduler)
+    if args.scheduler:
+        with _connect(args.scheduler) as client:
+            return job(client)
+    if args.workers == 0:
+        return job(None)
     from dask.distributed import Client, LocalCluster
 
     with (
@@ -105,17 +195,43 @@ def _with_client(args, job):
         return job(client)
 
 
+def _connect(address):
+    """Connect to the scheduler at ``address``; ValueError if it does not answer in time."""
+    from dask.distributed import Client
+
+    try:
+        return Client(address, timeout=CONNECT_TIMEOUT_S)
+    except OSError as err:  # a timeout too: nothing answers there
+        raise ValueError(f"argument --scheduler: {err}") from None
+
+
 def _reproduce(args) -> int:
     from .reproduction import reproduce
 
-    if args.seeds < 2:
-        raise SystemExit("mdslide reproduce: --seeds must be at least 2 (intervals need them)")
     seeds = range(args.seeds)
     report = _with_client(
         args, lambda client: reproduce(args.out, report=args.report, seeds=seeds, client=client)
     )
     print(f"wrote {report}")
     return 0
+
+
+def _param_values(name, values):
+    """``--param NAME VALUE...``: the values in the field's own type (bond_rule is a word)."""
+    from .md import PAPER
+
+    fields = set(PAPER.to_attrs())
+    if name not in fields or not values:
+        raise ValueError(
+            f"--param {name}: need a Parameters field and at least one value;"
+            f" fields: {sorted(fields)}"
+        )
+    if isinstance(getattr(PAPER, name), str):
+        return list(values)
+    try:
+        return [float(v) for v in values]
+    except ValueError:
+        raise ValueError(f"--param {name}: values must be numbers, got {values}") from None
 
 
 def _sweep(args) -> int:
@@ -127,21 +243,11 @@ def _sweep(args) -> int:
     import matplotlib.pyplot as plt
 
     from .ensemble import run_ensemble
-    from .md import PAPER
+    from .md import PAPER, BlockModel
 
+    _check_recording(args)
     names = [name for name, *_ in args.param]
-    fields = set(PAPER.to_attrs())
-    for name, *values in args.param:
-        if name not in fields or not values:
-            raise ValueError(
-                f"--param {name}: need a Parameters field and at least one value;"
-                f" fields: {sorted(fields)}"
-            )
-
-    def value(name, text):  # each field's own type: bond_rule is a word
-        return text if isinstance(getattr(PAPER, name), str) else float(text)
-
-    grids = [[value(name, v) for v in values] for name, *values in args.param]
+    grids = [_param_values(name, values) for name, *values in args.param]
     combos = list(itertools.product(*grids))
     params = [
         PAPER.replace(**dict(zip(names, combo, strict=True)))
@@ -149,10 +255,12 @@ def _sweep(args) -> int:
         for _ in args.seeds
     ]
     seeds = [seed for _ in combos for seed in args.seeds]
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    for p, seed in zip(params, seeds, strict=True):  # bad values (dt too long) before any run
+        BlockModel.lattice(args.nx, args.ny, p, seed=seed)
     kwargs = dict(nx=args.nx, ny=args.ny, n_steps=args.steps, record_every=args.record_every)
     ens = _with_client(args, lambda client: run_ensemble(params, seeds, **kwargs, client=client))
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
     ens.to_netcdf(out / "ensemble.nc")
     # trigger times are model times: each member's own dt turns them into steps (dt may be
     # one of the swept parameters)
@@ -186,19 +294,7 @@ def _sweep(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Build the ``mdslide`` argument parser (``run``, ``paper``, ``reproduce``, ``sweep``).
-
-    Examples
-    --------
-    >>> args = build_parser().parse_args(["run", "--rain", "30", "--hours", "12"])
-    >>> args.command, args.rain, args.hours, args.out
-    ('run', 30.0, 12, 'mdslide_output')
-    """
-    parser = argparse.ArgumentParser(
-        prog="mdslide", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
-    )
-    sub = parser.add_subparsers(dest="command", required=True)
+def _add_run(sub):
     run = sub.add_parser("run", help="a storm on a synthetic hillslope or your DEM")
     run.add_argument(
         "--dem",
@@ -207,50 +303,74 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument(
         "--soil-depth",
-        type=float,
+        type=_amount,
         default=None,
-        help="uniform soil depth in m (default: the hillslope's own, 1 m on a DEM)",
+        help="uniform soil depth in m, 0 allowed (default: the hillslope's own, 1 m on a DEM)",
     )
-    run.add_argument("--rain", type=float, default=25.0, help="rain rate, mm/h (default 25)")
-    run.add_argument("--hours", type=int, default=8, help="storm duration, h (default 8)")
-    run.add_argument("--dry-hours", type=int, default=2, help="dry hours after (default 2)")
+    run.add_argument("--rain", type=_amount, default=25.0, help="rain rate, mm/h (default 25)")
+    run.add_argument("--hours", type=_positive, default=8, help="storm duration, h (default 8)")
+    run.add_argument("--dry-hours", type=_count, default=2, help="dry hours after (default 2)")
     run.add_argument(
         "--antecedent-recharge",
-        type=float,
+        type=_amount,
         default=0.15,
         help="the soil starts wet with the steady state of this recharge, "
         "mm/day (default 0.15, a wet season)",
     )
-    run.add_argument("--out", default="mdslide_output", help="output folder")
-    run.set_defaults(func=_run)
+    run.add_argument("--out", type=_folder, default="mdslide_output", help="output folder")
+    run.set_defaults(func=_run, parser=run)
+
+
+def _add_paper(sub):
     paper = sub.add_parser("paper", help="the paper's experiment with the block model alone")
-    paper.add_argument("--nx", type=int, default=60, help="blocks downslope (default 60)")
-    paper.add_argument("--ny", type=int, default=20, help="blocks across (default 20)")
-    paper.add_argument("--steps", type=int, default=3000, help="steps (default 3000)")
-    paper.add_argument("--record-every", type=int, default=10)
+    paper.add_argument("--nx", type=_positive, default=60, help="blocks downslope (default 60)")
+    paper.add_argument("--ny", type=_positive, default=20, help="blocks across (default 20)")
+    paper.add_argument("--steps", type=_positive, default=3000, help="steps (default 3000)")
+    paper.add_argument("--record-every", type=_positive, default=10)
     paper.add_argument(
         "--viscosity",
-        type=float,
+        type=_amount,
         default=0.01,
         help="viscous drag mu: the paper's 0.05, 0.01 or 0 (default 0.01)",
     )
-    paper.add_argument("--seed", type=int, default=0)
-    paper.add_argument("--out", default="mdslide_paper", help="output folder")
-    paper.set_defaults(func=_paper)
+    paper.add_argument("--seed", type=_count, default=0)
+    paper.add_argument("--out", type=_folder, default="mdslide_paper", help="output folder")
+    paper.set_defaults(func=_paper, parser=paper)
+
+
+def _add_dask(command):
+    command.add_argument(
+        "--workers",
+        type=_number(int, 0, note=" (0: serial; 1 or more: a LocalCluster)"),
+        default=0,
+        help="LocalCluster workers, 1 or more (default 0: serial)",
+    )
+    command.add_argument(
+        "--scheduler",
+        type=_address,
+        default=None,
+        help="address of a running Dask scheduler, tcp://host:port or host:port",
+    )
+
+
+def _add_reproduce(sub):
     rep = sub.add_parser(
         "reproduce",
         help="the paper's experiments at three viscosities: figures and a Markdown report",
     )
-    rep.add_argument("--out", default="docs/reproduction", help="figure folder")
-    rep.add_argument("--report", default=None, help="report path (default: <out>.md)")
+    rep.add_argument("--out", type=_folder, default="docs/reproduction", help="figure folder")
+    rep.add_argument("--report", type=_file, default=None, help="report path (default: <out>.md)")
     rep.add_argument(
-        "--seeds", type=int, default=10, help="seeds per ensemble, 0..N-1 (default 10)"
+        "--seeds",
+        type=_number(int, 2, note=" (intervals need two seeds)"),
+        default=10,
+        help="seeds per ensemble, 0..N-1, at least 2 (default 10)",
     )
-    rep.add_argument(
-        "--workers", type=int, default=0, help="LocalCluster workers (default 0: serial)"
-    )
-    rep.add_argument("--scheduler", default=None, help="address of a running Dask scheduler")
-    rep.set_defaults(func=_reproduce)
+    _add_dask(rep)
+    rep.set_defaults(func=_reproduce, parser=rep)
+
+
+def _add_sweep(sub):
     sw = sub.add_parser("sweep", help="an ensemble over parameters and seeds (Dask optional)")
     sw.add_argument(
         "--param",
@@ -260,22 +380,43 @@ def build_parser() -> argparse.ArgumentParser:
         metavar=("NAME", "VALUE"),
         help="a Parameters field and its values, e.g. --param viscosity 0.05 0",
     )
-    sw.add_argument("--seeds", type=int, nargs="+", default=[0])
-    sw.add_argument("--nx", type=int, default=30)
-    sw.add_argument("--ny", type=int, default=10)
-    sw.add_argument("--steps", type=int, default=2000)
-    sw.add_argument("--record-every", type=int, default=50)
-    sw.add_argument(
-        "--workers", type=int, default=0, help="LocalCluster workers (default 0: serial)"
+    sw.add_argument("--seeds", type=_count, nargs="+", default=[0])
+    sw.add_argument("--nx", type=_positive, default=30)
+    sw.add_argument("--ny", type=_positive, default=10)
+    sw.add_argument("--steps", type=_positive, default=2000)
+    sw.add_argument("--record-every", type=_positive, default=50)
+    _add_dask(sw)
+    sw.add_argument("--out", type=_folder, default="mdslide_sweep")
+    sw.set_defaults(func=_sweep, parser=sw)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the ``mdslide`` argument parser (``run``, ``paper``, ``reproduce``, ``sweep``).
+
+    A user error (a bad value, a DEM that cannot be read, an output folder that cannot be
+    written) is one line on stderr and exit status 2.
+
+    Examples
+    --------
+    >>> args = build_parser().parse_args(["run", "--rain", "30", "--hours", "12"])
+    >>> args.command, args.rain, args.hours, args.out
+    ('run', 30.0, 12, 'mdslide_output')
+    """
+    parser = _Parser(
+        prog="mdslide", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    sw.add_argument("--scheduler", default=None, help="address of a running Dask scheduler")
-    sw.add_argument("--out", default="mdslide_sweep")
-    sw.set_defaults(func=_sweep)
+    sub = parser.add_subparsers(dest="command", required=True)
+    for add in (_add_run, _add_paper, _add_reproduce, _add_sweep):
+        add(sub)
     return parser
 
 
 def main(argv=None) -> int:
     """Run ``mdslide`` with ``argv`` (default: the command line); returns the exit code.
+
+    A user error returns 2 after one line on stderr: a bad option (argparse), or a
+    ValueError from the work (a bad DEM, parameters the model refuses). Other exceptions
+    are bugs and propagate with their traceback.
 
     Examples
     --------
@@ -285,13 +426,17 @@ def main(argv=None) -> int:
     paper experiment: 6 x 3 blocks, viscosity 0.01, 50 steps of dt = 0.01, seed 0
     ...
     0
+    >>> main(["paper", "--steps", "0"])
+    2
     """
-    args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
-    except ValueError as err:  # bad parameters: say what, not a traceback
-        print(f"mdslide: error: {err}", file=sys.stderr)
-        return 2
+        args = build_parser().parse_args(argv)
+        try:
+            return args.func(args)
+        except ValueError as err:  # bad input found by the work: say what, not a traceback
+            args.parser.error(str(err))
+    except SystemExit as stop:  # argparse's exit: 2 for a user error, 0 for --help
+        return stop.code
 
 
 if __name__ == "__main__":
