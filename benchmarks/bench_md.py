@@ -182,6 +182,50 @@ def time_lammps(n_blocks, n_steps, repeat):
     }
 
 
+def pass_times(n_blocks=10**4, warm_steps=300, repeat=20):
+    """ns per block of each pass of a sliding step (serial build), the lattice in motion.
+
+    The passes are called directly on the state after ``warm_steps`` steps: the kick and
+    drift, the forces and stick/slip with and without the pair forces (their difference is
+    the bonds' forces and the gather), and one rebuild of the neighbour list.
+    """
+    from landlab_mdslide.md import _kernels as K
+
+    nx, ny = lattice_shape(n_blocks)
+    model = BlockModel.lattice(nx, ny, SLIDING, seed=1, threads=1)
+    model.advance(warm_steps)
+    passes = K.advance_serial.py_func.__globals__  # the serial build's passes
+    geom = K._geom_tuple(model.surface.geometry)
+    state, n = model._state(), model.n_blocks
+    fb = np.zeros(model.n_bonds), np.zeros(model.n_bonds)
+    r_list = SLIDING.cutoff * (1 + 1e-9) + 0.3 * SLIDING.spacing
+    calls = {
+        "kick_and_drift": lambda: passes["_kick_drift"](
+            model.moving_flags, *state[:7], state[9], state[10], model._fparams,
+            model.surface.zones, geom, False, 1.0,
+        ),
+        "stick_slip": lambda: passes["_forces_and_update"](
+            model.step + 1, model._clock, False, state, model._blocks, model.surface.zones,
+            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, *fb,
+        ),
+        "forces_and_stick_slip": lambda: passes["_forces_and_update"](
+            model.step + 1, model._clock, True, state, model._blocks, model.surface.zones,
+            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, *fb,
+        ),
+        "neighbour_rebuild": lambda: passes["_build_neighbours"](
+            model.x, model.y, r_list, model._bonds, model._nbr_ptr, model._nbr_j
+        ),
+    }  # fmt: skip
+    out = {"blocks": n, "moving": int(model.moving.sum())}
+    for name, call in calls.items():
+        call()
+        start = time.perf_counter()
+        for _ in range(repeat):
+            call()
+        out[f"{name}_ns_per_block"] = 1e9 * (time.perf_counter() - start) / repeat / n
+    return out
+
+
 def fs_screen(n=1000, repeat=3):
     """FS screen + patch labelling of an ``n x n`` grid, as the component does per step."""
     from landlab_mdslide import coupling as cp
@@ -305,6 +349,14 @@ def main(argv=None):
         f"quiescent phase of the paper run ({q['blocks']} blocks, {q['steps']} steps to the "
         f"first trigger): {q['seconds'] * 1e3:.3f} ms"
     )
+    parts = pass_times()
+    print(
+        f"passes of a sliding step ({parts['blocks']} blocks, one thread), ns per block: "
+        f"kick and drift {parts['kick_and_drift_ns_per_block']:.1f}, stick/slip "
+        f"{parts['stick_slip_ns_per_block']:.1f}, with the pair forces "
+        f"{parts['forces_and_stick_slip_ns_per_block']:.1f}, one neighbour rebuild "
+        f"{parts['neighbour_rebuild_ns_per_block']:.1f}"
+    )
     screen = fs_screen()
     print(
         f"FS screen + patch labelling of a {screen['nodes']:,} node grid: "
@@ -325,6 +377,7 @@ def main(argv=None):
         "date": time.strftime("%Y-%m-%d"),
         "rows": rows,
         "quiescent": q,
+        "passes": parts,
         "fs_screen": screen,
         "state_memory": memory,
     }

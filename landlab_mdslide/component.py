@@ -16,7 +16,6 @@ from . import patches as pt
 from . import soil_water as sw
 from .burst import burst
 from .ledger import SoilLedger
-from .md import _kernels as K
 from .state import read_state, write_state
 from .terrain import valid_nodes
 
@@ -937,12 +936,7 @@ class MDShallowLandslider(Component):
         if thin.any():
             keep = 1.0 - share[thin]
             patch.volume_m3[thin] *= keep
-            model = patch.model
-            blocks = model._blocks
-            for row in (K.MASS, K.DRAG, K.STIFFNESS_SCALE):
-                blocks[row, thin] *= keep
-            blocks[K.TURBULENCE, thin] /= keep
-            model.set_positions(model.x.copy(), model.y.copy())  # forces of the new masses
+            patch.model.thin_blocks(thin, keep)
         gone = share >= 1.0
         if gone.any():
             self._take_out(patch, gone)

@@ -14,7 +14,7 @@ def uniform_params():
     return Parameters(friction_sd=0.0, cohesion_sd=0.0, mu_slow=0.55, mu_dlow=0.56)
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")  # immutable: hypothesis tests may take it too
 def free_params():
     """Pair forces alone: flat, frictionless, cohesionless, inviscid, dry."""
     return Parameters(

@@ -2,24 +2,13 @@ import math
 
 import numpy as np
 import pytest
-from landlab import FieldError, HexModelGrid, RasterModelGrid
+from landlab import FieldError, HexModelGrid
 from scipy.optimize import brentq
+from slope_grids import DX, planar
 
 from landlab_mdslide import MDShallowLandslider
 from landlab_mdslide import coupling as cp
 from landlab_mdslide.synthetic import hillslope_hollow
-
-DX = 10.0
-
-
-def planar(shape=(7, 6), slope_deg=35.0, depth=1.0, rain=20.0):
-    """A plane dipping east, soil of uniform depth, uniform rain (mm/h)."""
-    grid = RasterModelGrid(shape, xy_spacing=DX)
-    tan = math.tan(math.radians(slope_deg))
-    grid.add_field("topographic__elevation", 500.0 - tan * grid.x_of_node, at="node")
-    grid.add_full("soil__depth", depth, at="node")
-    grid.add_full("rainfall__flux", rain, at="node")
-    return grid
 
 
 def closed_form_fs(

@@ -17,35 +17,19 @@
 """
 
 import copy
-import math
-import warnings
 
 import numpy as np
 import pytest
 from landlab import FieldError, RasterModelGrid
+from slope_grids import DX, planar
 
 from landlab_mdslide import MDShallowLandslider
 from landlab_mdslide.md import BlockModel
 
-DX = 10.0
 RTOL = 1e-9
 
 
-@pytest.fixture(autouse=True)
-def _quiet():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        yield
-
-
-def planar(shape=(7, 6), slope_deg=35.0, depth=1.0, rain=30.0):
-    """A plane dipping east, soil of uniform depth, uniform rain (mm/h)."""
-    grid = RasterModelGrid(shape, xy_spacing=DX)
-    tan = math.tan(math.radians(slope_deg))
-    grid.add_field("topographic__elevation", 500.0 - tan * grid.x_of_node, at="node")
-    grid.add_full("soil__depth", depth, at="node")
-    grid.add_full("rainfall__flux", rain, at="node")
-    return grid
+pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
 
 
 def waiting():
@@ -55,7 +39,7 @@ def waiting():
     is active between the steps (at ``seed_fs=1`` its blocks slide and dissolve within the
     step, and no patch is active between steps).
     """
-    grid = planar()
+    grid = planar(rain=30.0)
     slider = MDShallowLandslider(grid, update_topography=True, seed_fs=1.1)
     start = start_state(grid)
     slider.run_one_step(3600.0)
@@ -289,7 +273,7 @@ def test_output_field_removed_between_steps_is_refused_before_anything_changes()
 
 
 def test_read_only_output_field_is_refused_at_construction():
-    grid = planar()
+    grid = planar(rain=30.0)
     grid.add_zeros("landslide__erosion", at="node").flags.writeable = False
     before = grid_copy(grid)
     with pytest.raises(FieldError, match=r"landslide__erosion .*read-only"):

@@ -7,35 +7,20 @@ the component's initial values, whatever they held.
 """
 
 import math
-import warnings
 
 import numpy as np
 import pytest
 from landlab import FieldError, RasterModelGrid
+from slope_grids import DX, planar
 
 from landlab_mdslide import MDShallowLandslider
 
-DX = 10.0
 E_DEFAULT, RHO_DEFAULT = 5e6, 1800.0
 OUTPUTS = tuple(n for n, m in MDShallowLandslider._info.items() if m["intent"] == "out")
 INPUTS = tuple(n for n, m in MDShallowLandslider._info.items() if "in" in m["intent"])
 
 
-@pytest.fixture(autouse=True)
-def _quiet():
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)
-        yield
-
-
-def planar(shape=(7, 6), slope_deg=35.0, depth=1.0, rain=20.0):
-    """A plane dipping east, soil of uniform depth, uniform rain (mm/h)."""
-    grid = RasterModelGrid(shape, xy_spacing=DX)
-    tan = math.tan(math.radians(slope_deg))
-    grid.add_field("topographic__elevation", 500.0 - tan * grid.x_of_node, at="node")
-    grid.add_full("soil__depth", depth, at="node")
-    grid.add_full("rainfall__flux", rain, at="node")
-    return grid
+pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
 
 
 def sources(shape=(7, 7), tan=0.001, slope_field=None):

@@ -15,10 +15,10 @@ and 1-3 steps of 60..3600 s, with "other components" changing the fields between
 * the same inputs give the same bits;
 * a step takes less than ``STEP_DEADLINE_S``.
 
-Settings (printed at the start of the test, see ``pytest -s``): ``max_examples=MAX_EXAMPLES``,
-``deadline=None``, ``derandomize=True``, ``database=None``; the noise between the steps is
-drawn by ``numpy.random.default_rng`` from a seed hypothesis draws (so it is fixed by the
-derandomized examples too).
+Settings (printed in every pytest run's header, ``tests/conftest.py``):
+``max_examples=MAX_EXAMPLES``, ``deadline=None``, ``derandomize=True``, ``database=None``; the
+noise between the steps is drawn by ``numpy.random.default_rng`` from a seed hypothesis draws
+(so it is fixed by the derandomized examples too).
 """
 
 import copy
@@ -26,9 +26,11 @@ import time
 import warnings
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from landlab import FieldError, RasterModelGrid
+from slope_grids import planar
 
 from landlab_mdslide import MDShallowLandslider
 
@@ -240,6 +242,16 @@ def run(sc):
 # ------------------------------------------------------------------ the harness
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _compiled():
+    """Compile the kernels first: the step deadline times steps, not numba's compiler."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        slider = MDShallowLandslider(planar(rain=30.0), blocks_per_cell=2)
+        for _ in range(2):
+            slider.run_one_step(3600.0)
+
+
 @SETTINGS
 @given(scenarios())
 def test_fuzz_component(sc):
@@ -267,13 +279,3 @@ def test_fuzz_component(sc):
         grid = build(sc)
         if (grid.status_at_node[sc["holes"]] != grid.BC_NODE_IS_CLOSED).any():
             assert refused is not None and "nodata" in refused
-
-
-def test_fuzz_settings_printed():
-    """Print the harness's settings (seen with ``pytest -s``)."""
-    print(
-        f"test_fuzz: hypothesis max_examples={MAX_EXAMPLES} deadline=None "
-        f"derandomize=True database=None; numpy noise: default_rng(drawn seed); "
-        f"step deadline {STEP_DEADLINE_S} s"
-    )
-    assert SETTINGS.derandomize and SETTINGS.database is None

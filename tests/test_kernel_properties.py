@@ -304,27 +304,13 @@ def test_a_bond_moved_past_its_limit_stops_pulling(rule):
     attraction=st.booleans(),
 )
 def test_a_bond_breaks_at_the_first_step_past_its_limit(
-    rule, rest, speed, angle, aim, stiffness, kscale, break_force, attraction
+    free_params, rule, rest, speed, angle, aim, stiffness, kscale, break_force, attraction
 ):
     # two free blocks (level, frictionless, inviscid, dry); one flies off roughly along the
     # bond, which stretches until its geometric or force limit, then breaks: the step whose
     # end positions first pass a limit is the first to count it, and from that step on the
     # pair acts as a contact (or not at all, beyond its range)
-    p = Parameters(
-        slope_deg=0.0,
-        mu_s=0.0,
-        mu_slow=0.0,
-        mu_d=0.0,
-        mu_dlow=0.0,
-        friction_sd=0.0,
-        cohesion_mean=0.0,
-        cohesion_sd=0.0,
-        viscosity=0.0,
-        v_threshold=0.0,
-        water_per_step=0.0,
-        stiffness=stiffness,
-        bond_rule=rule,
-    )
+    p = free_params.replace(stiffness=stiffness, bond_rule=rule)
     c, s = math.cos(angle), math.sin(angle)
     heading = angle + 0.5 * aim
     model = BlockModel(

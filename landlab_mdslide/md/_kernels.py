@@ -123,7 +123,6 @@ MU_S, MU_SLOW, MU_D, MU_DLOW, COHESION, G_X, G_Y, G_NORMAL, WALL = (
 )
 # geom slots
 G_MODE, G_A0, G_AX, G_AY, G_B0, G_BX, G_BY, G_OFF_X, G_OFF_Y, G_BOUNDED = range(10)
-N_GEOM = 10
 
 # columns of the per-record scalars
 KE, PE, N_MOVING, N_STARTED, N_STOPPED, N_BROKEN, X_COM, Y_COM = range(8)

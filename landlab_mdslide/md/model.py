@@ -683,6 +683,36 @@ class BlockModel:
         self._rebuild_pairs()
         self._prime()
 
+    def thin_blocks(self, which, keep) -> None:
+        """Keep the share ``keep`` of the soil of the blocks flagged in ``which``.
+
+        ``keep`` lies in (0, 1]: one value, or one per flagged block. A block's dry mass,
+        viscous drag and stiffness scale are proportional to its soil thickness and its
+        Voellmy coefficient ``g / (xi h)`` inversely so: they are scaled by ``keep`` (and
+        ``1 / keep``); its water and area stay. Pair forces are recomputed at the positions
+        now (another component took soil from under the blocks).
+
+        Examples
+        --------
+        >>> model = BlockModel.lattice(2, 1, Parameters(mass_sd=0.0))
+        >>> model.thin_blocks([True, False], 0.5)
+        >>> model.mass.tolist()
+        [0.5, 1.0]
+        """
+        which = np.asarray(which, dtype=bool)
+        if which.shape != (self.n_blocks,):
+            raise ValueError(f"which must have {self.n_blocks} flags, got {which.shape}")
+        keep = np.broadcast_to(np.asarray(keep, dtype=np.float64), (int(which.sum()),))
+        bad = ~((keep > 0) & (keep <= 1))
+        if bad.any():
+            raise ValueError(f"keep must lie in (0, 1], got {float(keep[bad][0])!r}")
+        b = self._blocks
+        for row in (K.MASS, K.DRAG, K.STIFFNESS_SCALE):
+            b[row, which] *= keep
+        b[K.TURBULENCE, which] /= keep
+        self._rebuild_pairs()
+        self._prime()
+
     def replace_surface(self, surface) -> None:
         """Stand the blocks on ``surface`` from now on (a larger window of the same ground)."""
         if not isinstance(surface, Surface):
