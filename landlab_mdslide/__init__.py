@@ -6,6 +6,6 @@
 """
 
 from ._version import __version__
-from .component import MDShallowLandslider
+from .component import BurstCostWarning, MDShallowLandslider
 
-__all__ = ["MDShallowLandslider", "__version__"]
+__all__ = ["BurstCostWarning", "MDShallowLandslider", "__version__"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import math
 import warnings
@@ -48,6 +49,19 @@ _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
 #: (entrainment, window growth), at least / at most.
 _MIN_ROUND_STEPS, _MAX_ROUND_STEPS = 20, 2000
+#: Block steps (blocks x MD steps) of one round of bursts at most, above the least round: the
+#: progress bar then moves every few seconds whatever the size of the patches.
+_MAX_ROUND_BLOCK_STEPS = 2 * 10**7
+#: Computing time of one block's MD step, for the cost estimate of the bursts: about 100 ns
+#: sliding, on one thread (``benchmarks/bench_md.py``, ``docs/performance.md``: 70-102 ns
+#: from 10^3 to 10^6 blocks on a 2-core Xeon, 2026). Static blocks cost about a tenth.
+SECONDS_PER_BLOCK_STEP = 1e-7
+#: Computing seconds per model second of runout above which a step warns
+#: (:class:`BurstCostWarning`): the block model would run slower than the landslide.
+COST_WARNING_RATIO = 1.0
+#: A step whose bursts may need more computing than this (upper bound) shows a progress bar
+#: (on a terminal or in a notebook; tqdm's rule).
+PROGRESS_MIN_S = 5.0
 #: Values the output fields start from at construction, whatever they held before (stale
 #: values of an earlier run or of another component): trigger time NaN (never), every other
 #: output 0 / False. The factor of safety and the soil water are then computed.
@@ -58,6 +72,24 @@ DRY_UNSTABLE_WARNING_FRACTION = 0.01
 #: model time is at rest: a pile of blocks jammed by stiff contacts jitters at about the
 #: sticking speed, going nowhere (at most ``3 v_d * 10 s = 0.3 m`` at the defaults).
 REST_SPEED_FACTOR, REST_TIME_S = 3.0, 10.0
+
+
+def _duration(seconds):
+    """``seconds`` as a short text in s, min, h or days."""
+    for unit, size in (("days", 86400.0), ("h", 3600.0), ("min", 60.0)):
+        if seconds >= size:
+            return f"{seconds / size:.3g} {unit}"
+    return f"{seconds:.3g} s"
+
+
+class BurstCostWarning(UserWarning):
+    """The block model of a step would run slower than the landslide it simulates.
+
+    Issued before the bursts run, with the blocks, the MD step, the estimated computing time
+    per model second of runout and the remedies (see :meth:`MDShallowLandslider.burst_cost`).
+    Made an error (``warnings.simplefilter("error", BurstCostWarning)``), it refuses such
+    steps, and a refused step changes nothing.
+    """
 
 
 @dataclass(frozen=True)
@@ -679,6 +711,7 @@ class MDShallowLandslider(Component):
         # refused here, with the same message, and left as it was
         self._infiltration_last = None
         self._warned: set[str] = set()
+        self._cost_warned_ratio = 0.0  # BurstCostWarning: the ratio last warned of
         self._check_inputs()
         self._md_dt_s = self._stable_md_dt()  # a given step beyond the bonds' limit raises
         from .ensemble import _client
@@ -1615,20 +1648,27 @@ class MDShallowLandslider(Component):
 
     def _advance_patches(self, rate_m_per_s, target_s, dt):
         terrain = self._terrain() if self._patches else None
-        long_step = self.n_blocks * dt / self._md_dt_s > 5e7
-        with tqdm(
-            total=int(math.ceil(dt)),
-            unit="s",
-            desc="MDShallowLandslider",
-            leave=False,
-            disable=None if long_step else True,
-        ) as bar:
+        with contextlib.ExitStack() as stack:
+            bar = None
             done_s = 0
             while True:
                 jobs = self._round_jobs(rate_m_per_s, target_s, terrain)
                 if not jobs:
                     break
-                self._run_bursts(jobs)
+                cost = self._jobs_cost([job[0] for job in jobs], target_s)
+                self._warn_on_cost(cost)
+                if bar is None and cost["upper_bound_s"] > PROGRESS_MIN_S:
+                    bar = stack.enter_context(
+                        tqdm(
+                            total=int(math.ceil(dt)),
+                            unit="s",
+                            desc="MDShallowLandslider",
+                            leave=False,
+                            disable=None,
+                        )
+                    )
+                    bar.update(done_s)
+                self._run_bursts(jobs, bar)
                 for patch, _, _, _ in jobs:
                     patch.had_motion |= bool(np.isfinite(patch.model.trigger_time).any())
                     self._note_speed(patch)
@@ -1641,11 +1681,85 @@ class MDShallowLandslider(Component):
                 self._dissolve_rested(terrain)
                 if not self._patches:
                     break
-                now = min(p.time_s for p in self._patches) - (target_s - dt)
-                seconds = int(min(now, dt))  # whole model seconds done
-                if seconds > done_s:
-                    bar.update(seconds - done_s)
+                seconds = int(min(min(p.time_s for p in self._patches) - (target_s - dt), dt))
+                if seconds > done_s:  # whole model seconds done
+                    if bar is not None:
+                        bar.update(seconds - done_s)
                     done_s = seconds
+            if bar is not None:
+                bar.update(int(math.ceil(dt)) - done_s)  # the step is done
+
+    def burst_cost(self, dt=None):
+        """Estimate what the block model of the active patches costs to run.
+
+        The estimate is the one a step makes before its bursts (it warns with
+        :class:`BurstCostWarning` when ``ratio > COST_WARNING_RATIO``): block steps per model
+        second ``sum(n_blocks / md_dt_s)`` over the patches, at ``SECONDS_PER_BLOCK_STEP``
+        each (the sliding cost; static blocks cost about a tenth, and the quiescent skip
+        crosses quiet spells at almost no cost, so this bounds a runout's cost from above).
+
+        Parameters
+        ----------
+        dt : float, optional
+            Model seconds ahead (default 0): ``upper_bound_s`` is the computing time if the
+            blocks moved for all of them.
+
+        Returns
+        -------
+        dict
+            ``patches``, ``blocks``, ``md_dt_s`` (the smallest), ``block_steps_per_s`` (block
+            steps per model second), ``ratio`` (computing seconds per model second of
+            runout), ``seconds`` (``dt``) and ``upper_bound_s``.
+
+        Examples
+        --------
+        >>> from landlab import RasterModelGrid
+        >>> grid = RasterModelGrid((5, 5), xy_spacing=10.0)
+        >>> _ = grid.add_field("topographic__elevation", 100.0 - 0.7 * grid.x_of_node, at="node")
+        >>> _ = grid.add_ones("soil__depth", at="node")
+        >>> _ = grid.add_zeros("rainfall__flux", at="node")
+        >>> MDShallowLandslider(grid).burst_cost(3600.0)["blocks"]  # no patch yet
+        0
+        """
+        seconds = 0.0 if dt is None else float(dt)
+        return self._jobs_cost(self._patches, self._time_s + seconds)
+
+    def _jobs_cost(self, patches, target_s):
+        blocks = sum(p.model.n_blocks for p in patches)
+        per_s = sum(p.model.n_blocks / p.md_dt_s for p in patches)
+        ratio = per_s * SECONDS_PER_BLOCK_STEP
+        seconds = max((target_s - min((p.time_s for p in patches), default=target_s)), 0.0)
+        return {
+            "patches": len(patches),
+            "blocks": blocks,
+            "md_dt_s": min((p.md_dt_s for p in patches), default=math.nan),
+            "block_steps_per_s": per_s,
+            "ratio": ratio,
+            "seconds": seconds,
+            "upper_bound_s": ratio * seconds,
+        }
+
+    def _warn_on_cost(self, cost):
+        """Warn once for a cost above ``COST_WARNING_RATIO``, again when it doubles."""
+        ratio = cost["ratio"]
+        if ratio <= COST_WARNING_RATIO or ratio < 2.0 * self._cost_warned_ratio:
+            return
+        self._cost_warned_ratio = ratio
+        warnings.warn(
+            f"MDShallowLandslider: the block model runs slower than the landslide: "
+            f"{cost['blocks']:,} blocks in {cost['patches']} patch"
+            f"{'es' if cost['patches'] != 1 else ''}, MD step "
+            f"{cost['md_dt_s']:.3g} s, make {cost['block_steps_per_s']:.3g} block steps per "
+            f"model second, about {ratio:.3g} s of computing per second of runout (at "
+            f"{SECONDS_PER_BLOCK_STEP:g} s per block step); this step allows "
+            f"{cost['seconds']:,.0f} s of runout, up to {_duration(cost['upper_bound_s'])} "
+            "if the debris never rests. Remedies: fewer blocks_per_cell (the cost grows as "
+            "its cube) or a smaller youngs_modulus_pa (the MD step grows as 1/sqrt(E)). "
+            "warnings.simplefilter('error', "
+            "BurstCostWarning) refuses such steps (a refused step changes nothing).",
+            BurstCostWarning,
+            stacklevel=4,
+        )
 
     def _note_speed(self, patch):
         model = patch.model
@@ -1678,13 +1792,19 @@ class MDShallowLandslider(Component):
                     min(max(cell / (speed * patch.md_dt_s), _MIN_ROUND_STEPS), _MAX_ROUND_STEPS)
                 )
             )
+            by_work = _MAX_ROUND_BLOCK_STEPS // max(patch.model.n_blocks, 1)
+            moving_steps = max(min(moving_steps, by_work), _MIN_ROUND_STEPS)
             water = cp.WATER_DENSITY * rate * patch.area_m2 * patch.md_dt_s
             jobs.append((patch, water, n_steps, moving_steps))
         return jobs
 
-    def _run_bursts(self, jobs):
+    def _run_bursts(self, jobs, bar=None):
         if self._client is None:
-            models = [burst(p.model, w, n, m) for p, w, n, m in jobs]
+            models = []
+            for k, (p, w, n, m) in enumerate(jobs):
+                if bar is not None:
+                    bar.set_postfix_str(f"patch {k + 1}/{len(jobs)}, {p.model.n_blocks:,} blocks")
+                models.append(burst(p.model, w, n, m))
         else:
             futures = [
                 self._client.submit(burst, p.model, w, n, m, pure=False, retries=3)

@@ -1,8 +1,10 @@
 import math
+import warnings
 
+import numpy as np
 import pytest
 
-from landlab_mdslide.md import PAPER, Parameters
+from landlab_mdslide.md import PAPER, BlockModel, Parameters
 
 INVALID = [
     ("mass_mean", -1.0),
@@ -108,3 +110,36 @@ def test_water_ref_reproduces_the_paper_clock():
     assert (p.water_per_step * t / p.dt) / p.water_ref == pytest.approx(p.w0 * t)
     assert Parameters(water_per_step=0.0).water_ref == math.inf
     assert Parameters(w0=0.0).water_ref == math.inf
+
+
+# kinetic friction above the pull (issue 14): with these means every block that fails is held
+# in place by its kinetic friction; 160 of 160 blocks sat flagged moving, without a word
+HELD = {"mu_s": 0.8, "mu_slow": 0.5, "mu_d": 0.7, "mu_dlow": 0.65}
+
+
+def test_means_that_hold_every_failed_block_warn():
+    with pytest.warns(UserWarning, match=r"wet friction \(mu_slow, mu_dlow\) = \(0.5, 0.65\)"):
+        Parameters(**HELD)
+    with pytest.warns(UserWarning, match=r"dry friction \(mu_s, mu_d\)"):
+        Parameters(slope_deg=40.0, mu_s=0.8, mu_slow=0.5, mu_d=0.85, mu_dlow=0.5)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [{}, {"mu_slow": 0.55, "mu_dlow": 0.56}, {"slope_deg": 40.0, "mu_slow": 0.5, "mu_dlow": 0.55}],
+)
+def test_means_that_let_failed_blocks_slide_do_not_warn(changes):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        Parameters(**changes)
+
+
+def test_a_block_held_by_kinetic_friction_counts_as_moving_and_stays_put():
+    # the definition the warning states: failed (moving), with zero speed and no displacement
+    with pytest.warns(UserWarning):
+        p = Parameters(**HELD, friction_sd=0.0, cohesion_sd=0.0)
+    model = BlockModel.lattice(16, 10, p, seed=0)
+    model.advance(5000)
+    assert model.moving.all()
+    assert np.array_equal(model.vx, np.zeros(160)) and np.array_equal(model.vy, np.zeros(160))
+    assert np.array_equal(model.x, BlockModel.lattice(16, 10, p, seed=0).x)

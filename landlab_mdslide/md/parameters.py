@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass, fields
 
 #: Relative tolerance that makes the pair cutoff inclusive: a lattice diagonal at
@@ -52,7 +53,13 @@ class Parameters:
         Mean static friction coefficient of the dry (``t = 0``) and of the fully wet
         (``t -> inf``) surface; ``mu_slow <= mu_s``.
     mu_d, mu_dlow : float
-        The same for dynamic friction; ``mu_dlow <= mu_d``.
+        The same for dynamic friction; ``mu_dlow <= mu_d``. A block that fails where its
+        kinetic friction still exceeds the pull (``mu_d,eff >= tan(alpha)`` on a force-free
+        lattice) stays where it is: the kick never reverses a velocity, so from rest it
+        gains none. It counts as moving (it has failed: paper eq. "condition") until it is
+        unloaded below its static threshold. Means that make every failing block do so
+        (``mu_slow < tan(alpha) <= mu_dlow``, or the same of the dry pair) give a
+        ``UserWarning``.
     friction_sd : float
         Standard deviation of each friction coefficient between zones of the rough surface.
     cohesion_mean, cohesion_sd : float
@@ -131,6 +138,7 @@ class Parameters:
                 raise ValueError(f"Parameters.{f.name} must be finite, got {value!r}")
             object.__setattr__(self, f.name, float(value))
         _check(self)
+        _warn_if_held(self)
 
     @property
     def slope_rad(self) -> float:
@@ -215,6 +223,24 @@ def _check(p: Parameters) -> None:
     require(p.zone_size > 0.0, "zone_size", "the zone size must be > 0")
     require(p.exponent > 0.0, "exponent", "the pair-law exponent b must be > 0")
     require(p.cutoff >= p.spacing, "cutoff", f"the cutoff must be >= spacing = {p.spacing}")
+
+
+def _warn_if_held(p):
+    """Warn when every block that fails at the mean friction is held by kinetic friction."""
+    tan_a = math.tan(p.slope_rad)
+    for end, static, kinetic, names in (
+        ("dry", p.mu_s, p.mu_d, "mu_s, mu_d"),
+        ("wet", p.mu_slow, p.mu_dlow, "mu_slow, mu_dlow"),
+    ):
+        if static < tan_a <= kinetic:
+            warnings.warn(
+                f"Parameters: {end} friction ({names}) = ({static:g}, {kinetic:g}) around "
+                f"tan(slope_deg) = {tan_a:.4g}: a block that fails there is held in place by "
+                "its kinetic friction, flagged moving at zero speed; kinetic friction below "
+                "tan(slope_deg) lets failed blocks slide",
+                UserWarning,
+                stacklevel=4,
+            )
 
 
 #: The paper preset (the defaults), under a name.
