@@ -105,6 +105,22 @@ def test_round_trip_continues_bit_for_bit(tmp_path):
     assert np.isfinite(c.grid.at_node["landslide__trigger_time"]).any()
 
 
+def test_load_keeps_the_wet_factor_of_safety(tmp_path):
+    # load() recomputed FS dry (1.210 where 1.119 was saved), and its "restore" copied the
+    # xarray-backed field onto itself
+    a = mid_storm(steps=2)
+    a.save(tmp_path / "state.nc")
+    fs = a.grid.at_node["landslide__factor_of_safety"]
+    dry = MDShallowLandslider(planar((8, 6)), seed_fs=1.3).grid.at_node[
+        "landslide__factor_of_safety"
+    ]
+    core = a.grid.core_nodes
+    assert (fs[core] < dry[core]).all()  # the storm's water lowered it
+    c = MDShallowLandslider.load(tmp_path / "state.nc")
+    assert np.array_equal(c.grid.at_node["landslide__factor_of_safety"], fs)
+    assert not np.shares_memory(c.grid.at_node["landslide__factor_of_safety"], fs)
+
+
 def test_the_file_carries_its_checksum(saved):
     path = saved[0]
     with netCDF4.Dataset(path) as nc:
