@@ -112,6 +112,44 @@ def test_a_lattice_sliding_at_045_spacing_per_step_runs_and_keeps_its_bonds(free
     assert np.abs(fx).max() < 1e-6 and np.abs(fy).max() < 1e-6
 
 
+def test_a_slab_sliding_as_one_keeps_its_pair_list(free_params):
+    # 100 steps of 0.01 spacing: each block moves 3 skins, the blocks not apart. The bound of
+    # the moves relative to a common shift sums round-off only, so the list built at the
+    # start still holds (the longest move alone rebuilt it every few steps: 0.1 left over)
+    vx = 0.01 * free_params.spacing / free_params.dt
+    model = BlockModel.lattice(12, 5, free_params, vx=np.full(60, vx))
+    model.advance(100)
+    assert model.moving.all() and model.x.min() > 0.99
+    assert model._drift[0] < 1e-9
+
+
+def test_a_slab_sliding_past_static_blocks_finds_its_contacts(free_params):
+    # the moves' box includes the static blocks' zero moves: a slab passing a static lattice
+    # rebuilds its list as a lone fast block would, and no contact is missed
+    p = free_params.replace(mu_s=1.0, mu_slow=1.0, stiffness=1e-3)  # held, frictionless slide
+    y = np.arange(4.0)
+    x = np.repeat([0.0, 1.0, 2.0], 4)
+    model = BlockModel(
+        np.r_[x, x + 8.0],
+        np.r_[np.tile(y, 3), np.tile(y, 3) + 0.5],
+        np.ones(24),
+        p,
+        vx=np.r_[np.full(12, 45.0), np.zeros(12)],
+    )
+    bi, bj, rest = (b.tolist() for b in model.bonds()[:3])
+    bonds = dict(zip(zip(bi, bj, strict=True), rest, strict=True))
+    touched = 0
+    for _ in range(40):
+        model.advance(1)
+        assert not model.moving[12:].any()  # the static lattice holds
+        fx, fy = ref.pair_forces(model.x, model.y, bonds, p)
+        got_x, got_y = model.pair_force_vectors
+        np.testing.assert_allclose(got_x, fx, atol=1e-12)
+        np.testing.assert_allclose(got_y, fy, atol=1e-12)
+        touched += int(np.any(np.abs(fx[12:]) > 0))
+    assert touched > 5  # the slab did pass the static blocks
+
+
 def test_contacts_are_found_whatever_the_speed(free_params):
     # two lattices cross each other in offset lanes at 0.9 spacing per step relative speed:
     # after every step the pair forces are the brute-force ones (no contact missed)

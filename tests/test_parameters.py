@@ -124,6 +124,13 @@ def test_means_that_hold_every_failed_block_warn():
         Parameters(slope_deg=40.0, mu_s=0.8, mu_slow=0.5, mu_d=0.85, mu_dlow=0.5)
 
 
+def test_the_held_warning_names_the_callers_line():
+    for make in (lambda: Parameters(**HELD), lambda: PAPER.replace(**HELD)):
+        with pytest.warns(UserWarning) as record:
+            make()
+        assert record[0].filename == __file__
+
+
 @pytest.mark.parametrize(
     "changes",
     [{}, {"mu_slow": 0.55, "mu_dlow": 0.56}, {"slope_deg": 40.0, "mu_slow": 0.5, "mu_dlow": 0.55}],

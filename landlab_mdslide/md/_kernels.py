@@ -7,8 +7,9 @@ Verlet with stick/slip, in three passes over the blocks (:func:`advance`):
 1. **kick and drift** (:func:`_kick_drift`): ``v' = v + dt/2 a`` with friction that never
    reverses a velocity, then ``x += dt v'`` (in sub-moves that never skip a wall zone);
 2. **neighbours** (:func:`build_neighbours`): the Verlet list is rebuilt *after* the drift
-   whenever some block may have moved half the skin since the last build, so a block may
-   move any distance in a step;
+   whenever some block may have moved half the skin, relative to a common shift, since the
+   last build, so a block may move any distance in a step, and a slab that slides as one
+   keeps its list;
 3. **forces and stick/slip** (:func:`_forces_and_update`): each block gathers its own pair
    forces (its bonds, then its contacts, in a fixed order), then the threshold test of paper
    eq. "condition" and the second half kick.
@@ -22,8 +23,10 @@ Layout of the bookkeeping arrays (int64 unless noted):
 ``clock``     ``[step, water_step_base, run_start]``
 ``counters``  ``[n_moving, n_started, n_stopped, n_broken]`` (started/stopped since last record)
 ``nlist``     ``[n_entries, rebuild_requested]``
-``drift``     float64 ``[bound]``: the sum, over the steps since the list was built, of the
-              longest move of any block in the step (no block moved farther since the build)
+``drift``     float64 ``[bound]``: the sum, over the steps since the list was built, of a
+              bound of the step's moves relative to a common shift (the smaller of the
+              longest move and half the diagonal of the box of all moves): no block moved
+              farther than that from the sum of the shifts since the build
 ``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, v_threshold, break_force,
               min_distance, skin, contact_attraction, contact_damping, bond_rule]``
               (``bond_rule``: the index of ``Parameters.bond_rule`` in
@@ -800,17 +803,20 @@ def _kick_drift_chunk(
 ):
     """Half kick and drift of blocks ``lo:hi`` that move (static ones: ``v' = 0``).
 
-    Returns the longest move squared and the lowest block whose position is not finite
-    (``n``: none).
+    Returns the longest move squared, the box of the moves ``(min dx, max dx, min dy, max
+    dy)``, static blocks' zero moves included, and the lowest block whose position is not
+    finite (``n``: none).
     """
     n = x.size
     dt = fparams[DT]
     h = 0.5 * dt
     v_d = fparams[V_THRESHOLD]
     longest2 = 0.0
+    dx_lo, dx_hi, dy_lo, dy_hi = math.inf, -math.inf, math.inf, -math.inf
     bad = n
     for i in range(lo, hi):
         move2, bad_i = 0.0, n
+        mx, my = 0.0, 0.0
         if moving[i]:
             ux, uy = _kick(vx[i], vy[i], ax[i], ay[i], afr[i], h, v_d)
             x0, y0 = x[i], y[i]
@@ -824,30 +830,48 @@ def _kick_drift_chunk(
             x[i] = nx_
             y[i] = ny_
             if math.isfinite(nx_) and math.isfinite(ny_):
-                move2 = (nx_ - x0) ** 2 + (ny_ - y0) ** 2
+                mx = nx_ - x0
+                my = ny_ - y0
+                move2 = mx * mx + my * my
             else:
                 bad_i = i
         else:
             vhx[i] = 0.0
             vhy[i] = 0.0
         longest2 = max(longest2, move2)
+        dx_lo = min(dx_lo, mx)
+        dx_hi = max(dx_hi, mx)
+        dy_lo = min(dy_lo, my)
+        dy_hi = max(dy_hi, my)
         bad = min(bad, bad_i)
-    return longest2, bad
+    return longest2, dx_lo, dx_hi, dy_lo, dy_hi, bad
 
 
 def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move):
-    """Pass 1: half kick and drift of every moving block, in chunks (see :data:`CHUNK`)."""
+    """Pass 1: half kick and drift of every moving block, in chunks (see :data:`CHUNK`).
+
+    Returns a bound of how far any block moved relative to a common shift, and the lowest
+    block whose position is not finite (``n``: none). The bound is the smaller of the longest
+    move (shift 0) and half the diagonal of the box of all moves (shift its centre): a slab
+    that slides as one moves its blocks far but not apart, so its pair list stays valid.
+    """
     n = x.size
     longest2 = 0.0
+    dx_lo, dx_hi, dy_lo, dy_hi = math.inf, -math.inf, math.inf, -math.inf
     bad = n
     for c in prange((n + CHUNK - 1) // CHUNK):
-        move2, first_bad = _kick_drift_chunk(
+        move2, cx_lo, cx_hi, cy_lo, cy_hi, first_bad = _kick_drift_chunk(
             c * CHUNK, min(n, (c + 1) * CHUNK), moving, x, y, vx, vy, ax, ay, afr, vhx, vhy,
             fparams, surf, geom, walls, max_move,
         )  # fmt: skip
         longest2 = max(longest2, move2)
+        dx_lo = min(dx_lo, cx_lo)
+        dx_hi = max(dx_hi, cx_hi)
+        dy_lo = min(dy_lo, cy_lo)
+        dy_hi = max(dy_hi, cy_hi)
         bad = min(bad, first_bad)
-    return longest2, bad
+    spread = 0.5 * math.sqrt((dx_hi - dx_lo) ** 2 + (dy_hi - dy_lo) ** 2)
+    return min(math.sqrt(longest2), spread), bad
 
 
 @njit(cache=True, error_model="numpy")
@@ -1063,13 +1087,15 @@ def advance(
                 if edge < n:
                     info[0], info[1], info[2], info[3] = AT_EDGE, step, edge, -1
                     return AT_EDGE, nbr_j
-            longest2, bad = _kick_drift(
+            relative_move, bad = _kick_drift(
                 moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move
             )
             if bad < n:
                 info[0], info[1], info[2], info[3] = NOT_FINITE, step + 1, bad, -1
                 return NOT_FINITE, nbr_j
-            drift[0] += math.sqrt(longest2)
+            # |d_i - C| <= drift for a common shift C, so a pair's distance has changed by at
+            # most 2 drift since the list was built: it holds while that is within the skin
+            drift[0] += relative_move
         elif nlist[1]:
             vhx[:] = 0.0  # blocks that stopped last step keep no dashpot velocity
             vhy[:] = 0.0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 import warnings
 from dataclasses import dataclass, fields
 
@@ -239,8 +240,23 @@ def _warn_if_held(p):
                 "its kinetic friction, flagged moving at zero speed; kinetic friction below "
                 "tan(slope_deg) lets failed blocks slide",
                 UserWarning,
-                stacklevel=4,
+                stacklevel=_caller_stacklevel(),
             )
+
+
+def _caller_stacklevel():
+    """``stacklevel`` of the first frame outside this module and dataclasses' machinery.
+
+    ``Parameters(...)`` and ``Parameters.replace(...)`` reach the check through different
+    frames; a warning should name the user's line either way.
+    """
+    skip = (__file__, dataclasses.__file__)
+    frame, level = sys._getframe(1), 1  # the warning's own function is level 1
+    while frame is not None and (
+        frame.f_code.co_filename in skip or frame.f_code.co_filename.startswith("<string")
+    ):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 #: The paper preset (the defaults), under a name.
