@@ -123,10 +123,12 @@ def test_a_slab_sliding_as_one_keeps_its_pair_list(free_params):
     assert model._drift[0] < 1e-9
 
 
-def test_a_slab_sliding_past_static_blocks_finds_its_contacts(free_params):
-    # the moves' box includes the static blocks' zero moves: a slab passing a static lattice
-    # rebuilds its list as a lone fast block would, and no contact is missed
-    p = free_params.replace(mu_s=1.0, mu_slow=1.0, stiffness=1e-3)  # held, frictionless slide
+def crossing_lattices(p, vx_second, n_steps, held=False):
+    """Two 3 x 4 lattices in offset lanes, the first at 45 (0.45 spacing per step) and the
+    second at ``vx_second``, checked against the brute-force pair forces after every step.
+
+    Returns the steps at which the second lattice felt a contact force.
+    """
     y = np.arange(4.0)
     x = np.repeat([0.0, 1.0, 2.0], 4)
     model = BlockModel(
@@ -134,46 +136,35 @@ def test_a_slab_sliding_past_static_blocks_finds_its_contacts(free_params):
         np.r_[np.tile(y, 3), np.tile(y, 3) + 0.5],
         np.ones(24),
         p,
-        vx=np.r_[np.full(12, 45.0), np.zeros(12)],
+        vx=np.r_[np.full(12, 45.0), np.full(12, vx_second)],
     )
     bi, bj, rest = (b.tolist() for b in model.bonds()[:3])
     bonds = dict(zip(zip(bi, bj, strict=True), rest, strict=True))
     touched = 0
-    for _ in range(40):
+    for _ in range(n_steps):
         model.advance(1)
-        assert not model.moving[12:].any()  # the static lattice holds
+        if held:
+            assert not model.moving[12:].any()  # the second lattice holds
         fx, fy = ref.pair_forces(model.x, model.y, bonds, p)
         got_x, got_y = model.pair_force_vectors
         np.testing.assert_allclose(got_x, fx, atol=1e-12)
         np.testing.assert_allclose(got_y, fy, atol=1e-12)
         touched += int(np.any(np.abs(fx[12:]) > 0))
-    assert touched > 5  # the slab did pass the static blocks
+    return touched
+
+
+def test_a_slab_sliding_past_static_blocks_finds_its_contacts(free_params):
+    # the moves' box includes the static blocks' zero moves: a slab passing a static lattice
+    # rebuilds its list as a lone fast block would, and no contact is missed
+    p = free_params.replace(mu_s=1.0, mu_slow=1.0, stiffness=1e-3)  # held, frictionless slide
+    assert crossing_lattices(p, 0.0, 40, held=True) > 5  # the slab did pass the static blocks
 
 
 def test_contacts_are_found_whatever_the_speed(free_params):
     # two lattices cross each other in offset lanes at 0.9 spacing per step relative speed:
     # after every step the pair forces are the brute-force ones (no contact missed)
     p = free_params.replace(stiffness=1e-3)
-    y = np.arange(4.0)
-    x = np.repeat([0.0, 1.0, 2.0], 4)
-    model = BlockModel(
-        np.r_[x, x + 8.0],
-        np.r_[np.tile(y, 3), np.tile(y, 3) + 0.5],
-        np.ones(24),
-        p,
-        vx=np.r_[np.full(12, 45.0), np.full(12, -45.0)],
-    )
-    bi, bj, rest = (b.tolist() for b in model.bonds()[:3])
-    bonds = dict(zip(zip(bi, bj, strict=True), rest, strict=True))
-    touched = 0
-    for _ in range(30):
-        model.advance(1)
-        fx, fy = ref.pair_forces(model.x, model.y, bonds, p)
-        got_x, got_y = model.pair_force_vectors
-        np.testing.assert_allclose(got_x, fx, atol=1e-12)
-        np.testing.assert_allclose(got_y, fy, atol=1e-12)
-        touched += int(np.any(np.abs(fx[:12]) > 0))
-    assert touched > 5  # the lattices did meet
+    assert crossing_lattices(p, -45.0, 30) > 5  # the lattices did meet
 
 
 def test_a_step_beyond_the_bonds_stability_limit_is_refused(free_params):
