@@ -110,11 +110,11 @@ class Probe:
             slider._entrain,
         )
 
-        def counted_bursts(jobs):
+        def counted_bursts(jobs, bar=None):
             self.max_blocks = max(self.max_blocks, slider.n_blocks)
             before = [(patch.model.step, patch.model.n_blocks) for patch, *_ in jobs]
             start = time.perf_counter()
-            run_bursts(jobs)
+            run_bursts(jobs, bar)
             self.burst_s += time.perf_counter() - start
             for (patch, *_), (step, n) in zip(jobs, before, strict=True):
                 self.advanced += (patch.model.step - step) * n

@@ -117,15 +117,20 @@ def test_water_ref_reproduces_the_paper_clock():
 HELD = {"mu_s": 0.8, "mu_slow": 0.5, "mu_d": 0.7, "mu_dlow": 0.65}
 
 
-def test_means_that_hold_every_failed_block_warn():
+def test_a_surface_whose_means_hold_every_failed_block_warns():
     with pytest.warns(UserWarning, match=r"wet friction \(mu_slow, mu_dlow\) = \(0.5, 0.65\)"):
-        Parameters(**HELD)
+        BlockModel.lattice(4, 3, Parameters(**HELD))
     with pytest.warns(UserWarning, match=r"dry friction \(mu_s, mu_d\)"):
-        Parameters(slope_deg=40.0, mu_s=0.8, mu_slow=0.5, mu_d=0.85, mu_dlow=0.5)
+        p = Parameters(slope_deg=40.0, mu_s=0.8, mu_slow=0.5, mu_d=0.85, mu_dlow=0.5)
+        BlockModel.lattice(4, 3, p)
 
 
 def test_the_held_warning_names_the_callers_line():
-    for make in (lambda: Parameters(**HELD), lambda: PAPER.replace(**HELD)):
+    p = Parameters(**HELD)  # a Parameters alone does not warn: it may be a sweep's
+    for make in (
+        lambda: BlockModel.lattice(4, 3, p),
+        lambda: BlockModel([0.0, 1.0], [0.0, 0.0], [1.0, 1.0], p),
+    ):
         with pytest.warns(UserWarning) as record:
             make()
         assert record[0].filename == __file__
@@ -138,15 +143,16 @@ def test_the_held_warning_names_the_callers_line():
 def test_means_that_let_failed_blocks_slide_do_not_warn(changes):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        Parameters(**changes)
+        BlockModel.lattice(4, 3, Parameters(**changes))
 
 
 def test_a_block_held_by_kinetic_friction_counts_as_moving_and_stays_put():
     # the definition the warning states: failed (moving), with zero speed and no displacement
+    p = Parameters(**HELD, friction_sd=0.0, cohesion_sd=0.0)
     with pytest.warns(UserWarning):
-        p = Parameters(**HELD, friction_sd=0.0, cohesion_sd=0.0)
-    model = BlockModel.lattice(16, 10, p, seed=0)
+        model = BlockModel.lattice(16, 10, p, seed=0)
+    start = model.x.copy()
     model.advance(5000)
     assert model.moving.all()
     assert np.array_equal(model.vx, np.zeros(160)) and np.array_equal(model.vy, np.zeros(160))
-    assert np.array_equal(model.x, BlockModel.lattice(16, 10, p, seed=0).x)
+    assert np.array_equal(model.x, start)

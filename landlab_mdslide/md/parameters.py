@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import sys
 import warnings
 from dataclasses import dataclass, fields
@@ -58,9 +59,11 @@ class Parameters:
         kinetic friction still exceeds the pull (``mu_d,eff >= tan(alpha)`` on a force-free
         lattice) stays where it is: the kick never reverses a velocity, so from rest it
         gains none. It counts as moving (it has failed: paper eq. "condition") until it is
-        unloaded below its static threshold. Means that make every failing block do so
-        (``mu_slow < tan(alpha) <= mu_dlow``, or the same of the dry pair) give a
-        ``UserWarning``.
+        unloaded below its static threshold. A rough plane drawn from means that make every
+        failing block do so (``mu_slow < tan(alpha) <= mu_dlow``, or the same of the dry
+        pair) gives a ``UserWarning`` (:meth:`Surface.rough_plane
+        <landlab_mdslide.md.surface.Surface.rough_plane>`, which ``BlockModel.lattice``
+        uses).
     friction_sd : float
         Standard deviation of each friction coefficient between zones of the rough surface.
     cohesion_mean, cohesion_sd : float
@@ -139,7 +142,6 @@ class Parameters:
                 raise ValueError(f"Parameters.{f.name} must be finite, got {value!r}")
             object.__setattr__(self, f.name, float(value))
         _check(self)
-        _warn_if_held(self)
 
     @property
     def slope_rad(self) -> float:
@@ -226,8 +228,13 @@ def _check(p: Parameters) -> None:
     require(p.cutoff >= p.spacing, "cutoff", f"the cutoff must be >= spacing = {p.spacing}")
 
 
-def _warn_if_held(p):
-    """Warn when every block that fails at the mean friction is held by kinetic friction."""
+def warn_if_held(p):
+    """Warn when every block that fails at the mean friction is held by kinetic friction.
+
+    Called where the means make a surface (:meth:`Surface.rough_plane
+    <landlab_mdslide.md.surface.Surface.rough_plane>`); the grid component's blocks carry
+    their own dynamic friction, and its means are never drawn from.
+    """
     tan_a = math.tan(p.slope_rad)
     for end, static, kinetic, names in (
         ("dry", p.mu_s, p.mu_d, "mu_s, mu_d"),
@@ -245,16 +252,14 @@ def _warn_if_held(p):
 
 
 def _caller_stacklevel():
-    """``stacklevel`` of the first frame outside this module and dataclasses' machinery.
+    """``stacklevel`` of the first frame outside the block model's package.
 
-    ``Parameters(...)`` and ``Parameters.replace(...)`` reach the check through different
+    ``BlockModel.lattice(...)`` and ``BlockModel(...)`` reach the check through different
     frames; a warning should name the user's line either way.
     """
-    skip = (__file__, dataclasses.__file__)
+    package = os.path.dirname(__file__) + os.sep
     frame, level = sys._getframe(1), 1  # the warning's own function is level 1
-    while frame is not None and (
-        frame.f_code.co_filename in skip or frame.f_code.co_filename.startswith("<string")
-    ):
+    while frame is not None and frame.f_code.co_filename.startswith(package):
         frame, level = frame.f_back, level + 1
     return level
 

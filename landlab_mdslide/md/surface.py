@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .parameters import Parameters
+from .parameters import Parameters, warn_if_held
 
 #: The largest rough plane :meth:`Surface.rough_plane` makes (bytes).
 MAX_SURFACE_BYTES = 4 * 2**30
@@ -146,6 +146,12 @@ class Surface:
         the same zone (``mu_slow <= mu_s``, ``mu_dlow <= mu_d``) so that wetting never
         strengthens a zone.
 
+        The draws are the paper's, independent, so a zone's kinetic friction may exceed its
+        static one (``mu_dlow > mu_slow`` in about a quarter of the paper preset's zones). A
+        block that fails there while its kinetic friction exceeds the pull stays put, flagged
+        moving (see :class:`Parameters`). Means that make every failing block do so
+        (``mu_slow < tan(alpha) <= mu_dlow``, or the dry pair alike) give a ``UserWarning``.
+
         Parameters
         ----------
         params : Parameters
@@ -165,6 +171,7 @@ class Surface:
                 f"{MAX_SURFACE_BYTES / 2**30:.0f} GiB): use larger zones"
             )
         nx, ny = int(nx_f), int(ny_f)
+        warn_if_held(params)
         means = (params.mu_s, params.mu_slow, params.mu_d, params.mu_dlow)
         draws = [rng.normal(m, params.friction_sd, (nx, ny)) for m in means]
         cohesion = rng.normal(params.cohesion_mean, params.cohesion_sd, (nx, ny))
