@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import coupling as cp
-from .md import BlockModel, Parameters
+from .md import BlockModel, BlockParameters
 
 #: Cells added around a patch's blocks when its window is made or grown.
 WINDOW_MARGIN_CELLS = 2
@@ -266,27 +266,13 @@ def new_patch(terrain, soil, rules, nodes, start_s, dzdx, dzdy, displacement):
     props = block_properties(terrain, soil, rules, under)
     window = window_of(nodes, shape)
     surface = terrain.surface(frame, window)
-    params = Parameters(
-        slope_deg=frame.slope_deg,
-        g=cp.G,
+    params = BlockParameters(
         dt=rules.md_dt_s,
         spacing=spacing,
-        mass_mean=float(props["mass"].mean()),
-        mass_sd=0.0,
-        water_per_step=0.0,
-        w0=0.0,
-        mu_s=float(np.mean(terrain.mu_s[nodes])),
-        mu_slow=float(np.mean(terrain.mu_slow[nodes])),
-        mu_d=float(np.mean(terrain.mu_d[nodes])),
-        mu_dlow=float(np.mean(terrain.mu_dlow[nodes])),
-        friction_sd=0.0,
-        cohesion_mean=float(np.mean(terrain.cohesion_pa[nodes])),
-        cohesion_sd=0.0,
-        zone_size=min(terrain.dx, terrain.dy),
         stiffness=rules.youngs_modulus_pa * spacing,
         exponent=1.0,
         cutoff=math.sqrt(2.0) * spacing,
-        viscosity=0.0,
+        viscosity=0.0,  # the drag is per block (damping x mass)
         v_threshold=rules.v_threshold_m_per_s,
     )
     model = BlockModel(

@@ -12,7 +12,7 @@ from tqdm.auto import tqdm
 
 from . import _kernels as K
 from .dataset import PAPER_UNITS, build_dataset
-from .parameters import BOND_RULES, CUTOFF_TOLERANCE, Parameters
+from .parameters import BOND_RULES, CUTOFF_TOLERANCE, BlockParameters, Parameters
 from .surface import Surface
 
 #: Blocks closer than this fraction of the spacing mean the integration blew up.
@@ -39,7 +39,11 @@ class BlockModel:
         Block positions in the tangent plane (length).
     mass : array_like of float, shape (n,)
         Dry masses ``m_i`` (> 0).
-    params : Parameters
+    params : Parameters or BlockParameters
+        :class:`Parameters` (the paper preset) also give the defaults of the water, the rates
+        and the rough surface; :class:`BlockParameters` hold only what the block model itself
+        uses (step, pair law, drag, sticking speed): then ``surface`` is required and the
+        water rate defaults to 0, its wetting scale to ``inf`` (no decay).
     vx, vy : array_like of float, optional
         Initial velocities (default 0). Blocks with a non-zero velocity start as moving.
     water : array_like of float, optional
@@ -52,9 +56,11 @@ class BlockModel:
         The sliding surface; default a rough plane drawn from ``params`` and ``seed`` that
         covers the blocks, padded downslope by twice their extent plus ten zones.
     water_rate : array_like of float, optional
-        Water absorbed per step by each block (default ``params.water_per_step``).
+        Water absorbed per step by each block (default ``params.water_per_step``, 0 for
+        :class:`BlockParameters`).
     water_ref : array_like of float, optional
-        Per-block wetting scale of the friction decay (default ``params.water_ref``).
+        Per-block wetting scale of the friction decay (default ``params.water_ref``, ``inf``
+        for :class:`BlockParameters`).
     area : array_like of float, optional
         Per-block factor of the surface's cohesion (default 1: in paper mode the cohesion is
         a force per block; the grid component stores a stress and passes each block's area).
@@ -132,8 +138,16 @@ class BlockModel:
         contact_damping=0.0,
         threads=None,
     ):
-        if not isinstance(params, Parameters):
-            raise ValueError(f"params must be a Parameters instance, got {type(params)!r}")
+        if not isinstance(params, BlockParameters):  # Parameters are BlockParameters too
+            raise ValueError(
+                f"params must be a Parameters or BlockParameters instance, got {type(params)!r}"
+            )
+        paper = isinstance(params, Parameters)
+        if surface is None and not paper:
+            raise ValueError(
+                "surface is required with BlockParameters (Parameters draw the paper's rough "
+                "plane)"
+            )
         x = _block_array("x", x)
         n = x.size
         y = _block_array("y", y, n)
@@ -149,11 +163,14 @@ class BlockModel:
             "water", 0.0 if water is None else water, n, min_=0.0
         )
         self._blocks[K.WATER_RATE] = _block_array(
-            "water_rate", params.water_per_step if water_rate is None else water_rate, n, min_=0.0
+            "water_rate",
+            (params.water_per_step if paper else 0.0) if water_rate is None else water_rate,
+            n,
+            min_=0.0,
         )
         self._blocks[K.WATER_REF] = _block_array(
             "water_ref",
-            params.water_ref if water_ref is None else water_ref,
+            (params.water_ref if paper else math.inf) if water_ref is None else water_ref,
             n,
             positive=True,
             allow_inf=True,
@@ -243,6 +260,11 @@ class BlockModel:
         >>> model.n_bonds  # 7 axial + 2 x 2 diagonal
         11
         """
+        if not isinstance(params, Parameters):
+            raise ValueError(
+                "BlockModel.lattice needs Parameters (the paper's masses and rough plane), got "
+                f"{type(params)!r}"
+            )
         for name, value in (("nx", nx), ("ny", ny)):
             if int(value) != value or value < 1:
                 raise ValueError(f"{name} must be a positive integer, got {value!r}")
@@ -446,7 +468,8 @@ class BlockModel:
         The model owns copies of the arrays: running it leaves ``state`` alone.
         """
         self = cls.__new__(cls)
-        self.params = Parameters.from_attrs(state.attrs)
+        paper = "slope_deg" in state.attrs  # older files: always Parameters
+        self.params = (Parameters if paper else BlockParameters).from_attrs(state.attrs)
         self.seed = int(state.attrs["seed"])
         self.quiescent_skip = bool(state.attrs["quiescent_skip"])
         self.surface = Surface(
@@ -994,8 +1017,8 @@ class BlockModel:
         if not self.params.dt < limit:
             p = self.params
             raise ValueError(
-                f"Parameters.dt = {p.dt!r} is beyond the stability limit {limit:.3g} of the "
-                f"bonds (stiffness = {p.stiffness!r}, exponent = {p.exponent!r}, lightest "
+                f"{type(p).__name__}.dt = {p.dt!r} is beyond the stability limit {limit:.3g} of "
+                f"the bonds (stiffness = {p.stiffness!r}, exponent = {p.exponent!r}, lightest "
                 f"block {float(self._blocks[K.MASS].min()):.3g}): the integration would blow "
                 f"up; use dt < {limit:.3g}, or a lower stiffness"
             )

@@ -23,8 +23,120 @@ _CHOICES = {"bond_rule": BOND_RULES}
 _ADDED_LATER = ("bond_rule",)
 
 
+class _ParameterSet:
+    """What both parameter sets do: coerce and validate once, copy, and go to attributes."""
+
+    def __post_init__(self):
+        name = type(self).__name__
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name in _CHOICES:
+                if not isinstance(value, str) or value not in _CHOICES[f.name]:
+                    raise ValueError(
+                        f"{name}.{f.name} = {value!r} is invalid: must be one of "
+                        f"{', '.join(map(repr, _CHOICES[f.name]))}"
+                    )
+                continue
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"{name}.{f.name} must be a real number, got {value!r}")
+            if not math.isfinite(value):
+                raise ValueError(f"{name}.{f.name} must be finite, got {value!r}")
+            object.__setattr__(self, f.name, float(value))
+        self._check(_requirement(self))
+
+    def replace(self, **changes):
+        """Return a copy with ``changes`` applied (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_attrs(self) -> dict[str, float | str]:
+        """Every parameter as a flat ``dict`` for ``xarray`` / netCDF attributes.
+
+        Floats, except the names of the choice fields (``bond_rule``).
+        """
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_attrs(cls, attrs):
+        """Rebuild from :meth:`to_attrs` (e.g. read back from netCDF attributes).
+
+        ``bond_rule``, missing from files written before it existed, takes its default; any
+        other missing field raises ``ValueError``.
+
+        Examples
+        --------
+        >>> p = Parameters(viscosity=0.05, bond_rule="cutoff")
+        >>> Parameters.from_attrs(p.to_attrs()) == p
+        True
+        """
+        values = {}
+        for f in fields(cls):
+            if f.name not in attrs:
+                if f.name in _ADDED_LATER:
+                    continue
+                raise ValueError(f"{cls.__name__}.{f.name} is missing from the attributes")
+            value = attrs[f.name]
+            values[f.name] = str(value) if f.name in _CHOICES else float(value)
+        return cls(**values)
+
+    def _check(self, require):
+        """Check the block model's own requirements (both sets hold these fields)."""
+        require(self.dt > 0.0, "dt", "the time step must be > 0")
+        require(self.spacing > 0.0, "spacing", "the lattice spacing must be > 0")
+        for name in ("stiffness", "viscosity", "v_threshold"):
+            require(getattr(self, name) >= 0.0, name, "must be >= 0")
+        require(self.exponent > 0.0, "exponent", "the pair-law exponent b must be > 0")
+        spacing = self.spacing
+        require(self.cutoff >= spacing, "cutoff", f"the cutoff must be >= spacing = {spacing}")
+
+
+def _requirement(p):
+    def require(ok: bool, name: str, rule: str) -> None:
+        if not ok:
+            raise ValueError(
+                f"{type(p).__name__}.{name} = {getattr(p, name)!r} is invalid: {rule}"
+            )
+
+    return require
+
+
 @dataclass(frozen=True)
-class Parameters:
+class BlockParameters(_ParameterSet):
+    """What the block model itself uses: its step, pair law, drag and sticking speed.
+
+    A :class:`BlockModel <landlab_mdslide.md.model.BlockModel>` built on these needs its
+    ``surface``, and takes its masses, water and rates per block (the grid component's
+    patches are built so). :class:`Parameters` adds the paper's lattice, rain and rough
+    surface to these fields (it is a subclass); :attr:`Parameters.block` gives them alone.
+
+    Parameters
+    ----------
+    dt, spacing, stiffness, exponent, cutoff, viscosity, v_threshold, bond_rule
+        As in :class:`Parameters`; ``viscosity`` is the default per-block drag.
+
+    Examples
+    --------
+    >>> BlockParameters(dt=0.005).replace(spacing=2.0, cutoff=3.0).cutoff
+    3.0
+    >>> BlockParameters(spacing=2.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: BlockParameters.cutoff = 1.4142135623730951 is invalid: the cutoff must be >= ...
+    >>> PAPER.block == BlockParameters()
+    True
+    """
+
+    dt: float = 0.01
+    spacing: float = 1.0
+    stiffness: float = 4.0
+    exponent: float = 1.0
+    cutoff: float = math.sqrt(2.0)
+    viscosity: float = 0.01
+    v_threshold: float = 0.001
+    bond_rule: str = "rest"
+
+
+@dataclass(frozen=True)
+class Parameters(BlockParameters):
     """Every quantity of the 2D block model (paper units unless told otherwise).
 
     The defaults are the package's ``paper`` preset: a 30 degree slope, unit lattice spacing,
@@ -103,10 +215,9 @@ class Parameters:
     ValueError: Parameters.mu_slow = 0.9 is invalid: wet static friction must be <= mu_s = 0.8
     """
 
+    # dt, spacing, stiffness, exponent, cutoff, viscosity, v_threshold, bond_rule: inherited
     slope_deg: float = 30.0
     g: float = 9.81
-    dt: float = 0.01
-    spacing: float = 1.0
     mass_mean: float = 1.0
     mass_sd: float = 0.1
     water_per_step: float = 0.0005
@@ -119,29 +230,6 @@ class Parameters:
     cohesion_mean: float = 0.05
     cohesion_sd: float = 0.03
     zone_size: float = 3.0
-    stiffness: float = 4.0
-    exponent: float = 1.0
-    cutoff: float = math.sqrt(2.0)
-    viscosity: float = 0.01
-    v_threshold: float = 0.001
-    bond_rule: str = "rest"
-
-    def __post_init__(self):
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name in _CHOICES:
-                if not isinstance(value, str) or value not in _CHOICES[f.name]:
-                    raise ValueError(
-                        f"Parameters.{f.name} = {value!r} is invalid: must be one of "
-                        f"{', '.join(map(repr, _CHOICES[f.name]))}"
-                    )
-                continue
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise ValueError(f"Parameters.{f.name} must be a real number, got {value!r}")
-            if not math.isfinite(value):
-                raise ValueError(f"Parameters.{f.name} must be finite, got {value!r}")
-            object.__setattr__(self, f.name, float(value))
-        _check(self)
 
     @property
     def slope_rad(self) -> float:
@@ -161,71 +249,28 @@ class Parameters:
             return math.inf
         return self.water_per_step / (self.dt * self.w0)
 
-    def replace(self, **changes) -> Parameters:
-        """Return a copy with ``changes`` applied (validated again)."""
-        return dataclasses.replace(self, **changes)
+    @property
+    def block(self) -> BlockParameters:
+        """The fields the block model itself uses, as :class:`BlockParameters`."""
+        return BlockParameters(**{f.name: getattr(self, f.name) for f in fields(BlockParameters)})
 
-    def to_attrs(self) -> dict[str, float | str]:
-        """Every parameter as a flat ``dict`` for ``xarray`` / netCDF attributes.
-
-        Floats, except the names of the choice fields (``bond_rule``).
-        """
-        return dataclasses.asdict(self)
-
-    @classmethod
-    def from_attrs(cls, attrs) -> Parameters:
-        """Rebuild from :meth:`to_attrs` (e.g. read back from netCDF attributes).
-
-        ``bond_rule``, missing from files written before it existed, takes its default; any
-        other missing field raises ``ValueError``.
-
-        Examples
-        --------
-        >>> p = Parameters(viscosity=0.05, bond_rule="cutoff")
-        >>> Parameters.from_attrs(p.to_attrs()) == p
-        True
-        """
-        values = {}
-        for f in fields(cls):
-            if f.name not in attrs:
-                if f.name in _ADDED_LATER:
-                    continue
-                raise ValueError(f"Parameters.{f.name} is missing from the attributes")
-            value = attrs[f.name]
-            values[f.name] = str(value) if f.name in _CHOICES else float(value)
-        return cls(**values)
+    def _check(self, require):
+        super()._check(require)  # the block model's fields first
+        _check_paper(self, require)
 
 
-def _check(p: Parameters) -> None:
-    def require(ok: bool, name: str, rule: str) -> None:
-        if not ok:
-            raise ValueError(f"Parameters.{name} = {getattr(p, name)!r} is invalid: {rule}")
-
+def _check_paper(p: Parameters, require) -> None:
+    """Check the paper preset's requirements beyond the block model's own."""
     require(0.0 <= p.slope_deg < 90.0, "slope_deg", "the slope must lie in [0, 90) degrees")
     require(p.g >= 0.0, "g", "gravity must be >= 0")
-    require(p.dt > 0.0, "dt", "the time step must be > 0")
-    require(p.spacing > 0.0, "spacing", "the lattice spacing must be > 0")
     require(p.mass_mean > 0.0, "mass_mean", "the mean block mass must be > 0")
     for name in ("mass_sd", "friction_sd", "cohesion_sd"):
         require(getattr(p, name) >= 0.0, name, "a standard deviation must be >= 0")
-    for name in (
-        "water_per_step",
-        "w0",
-        "cohesion_mean",
-        "stiffness",
-        "viscosity",
-        "v_threshold",
-        "mu_s",
-        "mu_slow",
-        "mu_d",
-        "mu_dlow",
-    ):
+    for name in ("water_per_step", "w0", "cohesion_mean", "mu_s", "mu_slow", "mu_d", "mu_dlow"):
         require(getattr(p, name) >= 0.0, name, "must be >= 0")
     require(p.mu_slow <= p.mu_s, "mu_slow", f"wet static friction must be <= mu_s = {p.mu_s}")
     require(p.mu_dlow <= p.mu_d, "mu_dlow", f"wet dynamic friction must be <= mu_d = {p.mu_d}")
     require(p.zone_size > 0.0, "zone_size", "the zone size must be > 0")
-    require(p.exponent > 0.0, "exponent", "the pair-law exponent b must be > 0")
-    require(p.cutoff >= p.spacing, "cutoff", f"the cutoff must be >= spacing = {p.spacing}")
 
 
 def warn_if_held(p):
