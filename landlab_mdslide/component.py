@@ -17,6 +17,7 @@ from . import patches as pt
 from . import soil_water as sw
 from .burst import burst
 from .ledger import SoilLedger
+from .md.parameters import caller_stacklevel
 from .state import read_state, write_state
 from .terrain import valid_nodes
 
@@ -49,13 +50,16 @@ _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
 #: (entrainment, window growth), at least / at most.
 _MIN_ROUND_STEPS, _MAX_ROUND_STEPS = 20, 2000
-#: Block steps (blocks x MD steps) of one round of bursts at most, above the least round: the
-#: progress bar then moves every few seconds whatever the size of the patches.
+#: Block steps (blocks x MD steps) of one patch's burst in a round at most, above the least
+#: round: the progress bar then moves every few seconds whatever the size of the patches.
 _MAX_ROUND_BLOCK_STEPS = 2 * 10**7
-#: Computing time of one block's MD step, for the cost estimate of the bursts: about 100 ns
-#: sliding, on one thread (``benchmarks/bench_md.py``, ``docs/performance.md``: 70-102 ns
-#: from 10^3 to 10^6 blocks on a 2-core Xeon, 2026). Static blocks cost about a tenth.
+#: Computing time of one moving block's MD step, for the cost estimate of the bursts: about
+#: 100 ns sliding, on one thread (``benchmarks/bench_md.py``, ``docs/performance.md``: 67-102
+#: ns from 10^3 to 10^6 blocks on a 2-core Xeon, 2026).
 SECONDS_PER_BLOCK_STEP = 1e-7
+#: The same for a static block (10-14 ns with the quiescent skip off; the skip crosses a
+#: patch with no moving block at almost no cost).
+SECONDS_PER_STATIC_BLOCK_STEP = 1.5e-8
 #: Computing seconds per model second of runout above which a step warns
 #: (:class:`BurstCostWarning`): the block model would run slower than the landslide.
 COST_WARNING_RATIO = 1.0
@@ -1692,24 +1696,27 @@ class MDShallowLandslider(Component):
     def burst_cost(self, dt=None):
         """Estimate what the block model of the active patches costs to run.
 
-        The estimate is the one a step makes before its bursts (it warns with
+        The estimate is the one a step makes before each round of bursts (it warns with
         :class:`BurstCostWarning` when ``ratio > COST_WARNING_RATIO``): block steps per model
-        second ``sum(n_blocks / md_dt_s)`` over the patches, at ``SECONDS_PER_BLOCK_STEP``
-        each (the sliding cost; static blocks cost about a tenth, and the quiescent skip
-        crosses quiet spells at almost no cost, so this bounds a runout's cost from above).
+        second ``n_blocks / md_dt_s`` per patch, a moving block's at
+        ``SECONDS_PER_BLOCK_STEP`` (the sliding cost) and a static one's at
+        ``SECONDS_PER_STATIC_BLOCK_STEP``. Patches with no moving block count nothing: the
+        quiescent skip crosses them at almost no cost until a block triggers, and the next
+        round's estimate sees it move.
 
         Parameters
         ----------
         dt : float, optional
-            Model seconds ahead (default 0): ``upper_bound_s`` is the computing time if the
-            blocks moved for all of them.
+            Model seconds ahead (default 0): ``upper_bound_s`` is the computing time if every
+            block slid for all of them.
 
         Returns
         -------
         dict
-            ``patches``, ``blocks``, ``md_dt_s`` (the smallest), ``block_steps_per_s`` (block
-            steps per model second), ``ratio`` (computing seconds per model second of
-            runout), ``seconds`` (``dt``) and ``upper_bound_s``.
+            ``patches``, ``blocks``, ``moving_blocks``, ``md_dt_s`` (the smallest),
+            ``block_steps_per_s`` (block steps per model second, all blocks), ``ratio``
+            (computing seconds per model second now), ``seconds`` (``dt``) and
+            ``upper_bound_s``.
 
         Examples
         --------
@@ -1725,18 +1732,24 @@ class MDShallowLandslider(Component):
         return self._jobs_cost(self._patches, self._time_s + seconds)
 
     def _jobs_cost(self, patches, target_s):
-        blocks = sum(p.model.n_blocks for p in patches)
+        moving = [int(p.model.moving_flags.sum()) for p in patches]
         per_s = sum(p.model.n_blocks / p.md_dt_s for p in patches)
-        ratio = per_s * SECONDS_PER_BLOCK_STEP
+        ratio = sum(
+            (n * SECONDS_PER_BLOCK_STEP + (p.model.n_blocks - n) * SECONDS_PER_STATIC_BLOCK_STEP)
+            / p.md_dt_s
+            for p, n in zip(patches, moving, strict=True)
+            if n  # a patch with no moving block: crossed by the quiescent skip
+        )
         seconds = max((target_s - min((p.time_s for p in patches), default=target_s)), 0.0)
         return {
             "patches": len(patches),
-            "blocks": blocks,
+            "blocks": sum(p.model.n_blocks for p in patches),
+            "moving_blocks": sum(moving),
             "md_dt_s": min((p.md_dt_s for p in patches), default=math.nan),
             "block_steps_per_s": per_s,
             "ratio": ratio,
             "seconds": seconds,
-            "upper_bound_s": ratio * seconds,
+            "upper_bound_s": per_s * SECONDS_PER_BLOCK_STEP * seconds,  # all sliding, all along
         }
 
     def _warn_on_cost(self, cost):
@@ -1747,18 +1760,19 @@ class MDShallowLandslider(Component):
         self._cost_warned_ratio = ratio
         warnings.warn(
             f"MDShallowLandslider: the block model runs slower than the landslide: "
-            f"{cost['blocks']:,} blocks in {cost['patches']} patch"
-            f"{'es' if cost['patches'] != 1 else ''}, MD step "
+            f"{cost['blocks']:,} blocks ({cost['moving_blocks']:,} moving) in "
+            f"{cost['patches']} patch{'es' if cost['patches'] != 1 else ''}, MD step "
             f"{cost['md_dt_s']:.3g} s, make {cost['block_steps_per_s']:.3g} block steps per "
             f"model second, about {ratio:.3g} s of computing per second of runout (at "
-            f"{SECONDS_PER_BLOCK_STEP:g} s per block step); this step allows "
-            f"{cost['seconds']:,.0f} s of runout, up to {_duration(cost['upper_bound_s'])} "
-            "if the debris never rests. Remedies: fewer blocks_per_cell (the cost grows as "
+            f"{SECONDS_PER_BLOCK_STEP:g} s per moving and {SECONDS_PER_STATIC_BLOCK_STEP:g} s "
+            f"per static block step); this step allows {cost['seconds']:,.0f} s of runout, up "
+            f"to {_duration(cost['upper_bound_s'])} if every block slides for all of it. "
+            "Remedies: fewer blocks_per_cell (the cost grows as "
             "its cube) or a smaller youngs_modulus_pa (the MD step grows as 1/sqrt(E)). "
             "warnings.simplefilter('error', "
             "BurstCostWarning) refuses such steps (a refused step changes nothing).",
             BurstCostWarning,
-            stacklevel=4,
+            stacklevel=caller_stacklevel(),
         )
 
     def _note_speed(self, patch):

@@ -1,6 +1,7 @@
 """Bounded cost (issue 14): a step says what its bursts cost; long quiet steps stay cheap."""
 
 import math
+import re
 import warnings
 
 import numpy as np
@@ -13,6 +14,7 @@ from landlab_mdslide import MDShallowLandslider
 from landlab_mdslide.component import (
     COST_WARNING_RATIO,
     SECONDS_PER_BLOCK_STEP,
+    SECONDS_PER_STATIC_BLOCK_STEP,
     BurstCostWarning,
 )
 
@@ -30,9 +32,10 @@ def storm(**options):
     return slider
 
 
-def test_twenty_blocks_per_cell_are_refused_with_the_numbers_before_any_burst():
-    # 19,200 blocks at a 0.47 ms MD step ran 180 s with no word; now the step warns first,
-    # and made an error, it refuses at once and changes nothing
+def test_twenty_blocks_per_cell_are_refused_with_the_numbers_before_the_runout():
+    # 19,200 blocks at a 0.47 ms MD step ran 180 s with no word; now the step warns as soon
+    # as they move (the first round crosses the wait to the trigger), and made an error, it
+    # refuses within seconds and changes nothing
     slider = storm(blocks_per_cell=20)
     grid = slider.grid
     before, time_s = fields_of(grid), slider._time_s
@@ -41,18 +44,29 @@ def test_twenty_blocks_per_cell_are_refused_with_the_numbers_before_any_burst():
         with pytest.raises(BurstCostWarning) as info:
             slider.run_one_step(3600.0)
     message = str(info.value)
-    for part in (
-        "19,200 blocks in 1 patch,",
-        "MD step 0.000474 s",
-        "4.05 s of computing per second of runout",
-        "3,600 s of runout, up to 4.05 h",
-        "fewer blocks_per_cell",
-        "youngs_modulus_pa",
+    for pattern in (
+        r"1\d,\d\d\d blocks \(1\d,\d\d\d moving\) in 1 patch,",  # of 19,200 seeded
+        r"MD step 0.000474 s",
+        r"[\d.]+ s of computing per second of runout",
+        r"allows [\d,]+ s of runout, up to [\d.]+ h if every block slides",
+        r"fewer blocks_per_cell",
+        r"youngs_modulus_pa",
     ):
-        assert part in message, part
+        assert re.search(pattern, message), pattern
+    ratio = float(re.search(r"about ([\d.]+) s of computing", message)[1])
+    assert COST_WARNING_RATIO < ratio <= 4.05
     assert slider._time_s == time_s and slider.n_active_patches == 0
     for name, values in before.items():
         assert np.array_equal(grid.at_node[name], values, equal_nan=True), name
+
+
+def test_the_warning_names_the_callers_line(monkeypatch):
+    slider = storm()
+    monkeypatch.setattr(component, "COST_WARNING_RATIO", 1e-9)  # this small storm warns
+    monkeypatch.setattr(component, "_MAX_ROUND_BLOCK_STEPS", 48 * 100)  # once it moves
+    with pytest.warns(BurstCostWarning) as record:
+        slider.run_one_step(3600.0)
+    assert record[0].filename == __file__
 
 
 def test_a_stiff_soil_warns_with_its_md_step():
@@ -60,35 +74,43 @@ def test_a_stiff_soil_warns_with_its_md_step():
     slider = storm(youngs_modulus_pa=1e14)
     with warnings.catch_warnings():
         warnings.simplefilter("error", BurstCostWarning)
-        with pytest.raises(BurstCostWarning, match=r"48 blocks in 1 patch, MD step 2.12e-06 s"):
+        with pytest.raises(
+            BurstCostWarning, match=r"48 blocks \(48 moving\) in 1 patch, MD step 2.12e-06 s"
+        ):
             slider.run_one_step(3600.0)
     assert slider._time_s == 3600.0
 
 
-def test_the_default_storm_does_not_warn_and_its_estimate_adds_up():
+def test_the_default_storm_does_not_warn_and_its_estimate_adds_up(monkeypatch):
     slider = storm()
     seen = []
     real = component.MDShallowLandslider._jobs_cost
 
     def spy(self, patches, target_s):
         cost = real(self, patches, target_s)
-        seen.append((cost, [(p.model.n_blocks, p.md_dt_s) for p in patches]))
+        blocks = [(p.model.n_blocks, int(p.model.moving.sum()), p.md_dt_s) for p in patches]
+        seen.append((cost, blocks))
         return cost
 
+    monkeypatch.setattr(component.MDShallowLandslider, "_jobs_cost", spy)
+    monkeypatch.setattr(component, "_MAX_ROUND_BLOCK_STEPS", 48 * 100)  # several rounds
     with warnings.catch_warnings():
         warnings.simplefilter("error", BurstCostWarning)
-        component.MDShallowLandslider._jobs_cost = spy
-        try:
-            slider.run_one_step(3600.0)
-        finally:
-            component.MDShallowLandslider._jobs_cost = real
-    assert seen  # the bursts were estimated
-    cost, patches = seen[0]
-    assert cost["blocks"] == sum(n for n, _ in patches) == 48
-    assert cost["block_steps_per_s"] == pytest.approx(sum(n / dt for n, dt in patches))
-    assert cost["ratio"] == pytest.approx(cost["block_steps_per_s"] * SECONDS_PER_BLOCK_STEP)
-    assert cost["ratio"] < COST_WARNING_RATIO
-    assert cost["upper_bound_s"] == pytest.approx(cost["ratio"] * cost["seconds"])
+        slider.run_one_step(3600.0)
+    assert len(seen) > 1  # the rounds were estimated: first waiting, then moving
+    first, (cost, patches) = seen[0][0], seen[1]
+    assert first["blocks"] == 48 and first["moving_blocks"] == 0 and first["ratio"] == 0.0
+    assert cost["blocks"] == sum(n for n, _, _ in patches) == 48
+    assert cost["moving_blocks"] == sum(m for _, m, _ in patches) > 0
+    assert cost["block_steps_per_s"] == pytest.approx(sum(n / dt for n, _, dt in patches))
+    expected = sum(
+        (m * SECONDS_PER_BLOCK_STEP + (n - m) * SECONDS_PER_STATIC_BLOCK_STEP) / dt
+        for n, m, dt in patches
+    )
+    assert cost["ratio"] == pytest.approx(expected) and 0 < cost["ratio"] < COST_WARNING_RATIO
+    assert cost["upper_bound_s"] == pytest.approx(
+        cost["block_steps_per_s"] * SECONDS_PER_BLOCK_STEP * cost["seconds"]
+    )
 
 
 def test_the_warning_is_given_once_and_again_when_the_cost_doubles():
@@ -97,6 +119,7 @@ def test_the_warning_is_given_once_and_again_when_the_cost_doubles():
     cost = {
         "patches": 1,
         "blocks": 10,
+        "moving_blocks": 10,
         "md_dt_s": 1e-3,
         "block_steps_per_s": 1e7,
         "ratio": 1.0,
@@ -120,6 +143,8 @@ def test_burst_cost_of_the_active_patches():
     cost = slider.burst_cost(100.0)
     models = [p.model for p in slider._patches]
     assert cost["blocks"] == sum(m.n_blocks for m in models) == slider.n_blocks
+    # blocks waiting to trigger cost nothing now: the quiescent skip crosses the wait
+    assert cost["moving_blocks"] == 0 and cost["ratio"] == 0.0 and cost["upper_bound_s"] > 0
     # the patches stand a fraction of an MD step behind the component's clock
     assert cost["seconds"] == pytest.approx(100.0, abs=max(p.md_dt_s for p in slider._patches))
     assert slider.burst_cost()["upper_bound_s"] == pytest.approx(0.0, abs=1e-3)

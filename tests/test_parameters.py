@@ -138,12 +138,31 @@ def test_the_held_warning_names_the_callers_line():
 
 @pytest.mark.parametrize(
     "changes",
-    [{}, {"mu_slow": 0.55, "mu_dlow": 0.56}, {"slope_deg": 40.0, "mu_slow": 0.5, "mu_dlow": 0.55}],
+    [
+        {},
+        {"mu_slow": 0.55, "mu_dlow": 0.56},
+        {"slope_deg": 40.0, "mu_slow": 0.5, "mu_dlow": 0.55},
+        {**HELD, "water_per_step": 0.0},  # no rain: the blocks never reach the wet pair
+        {**HELD, "w0": 0.0},  # no decay: the same
+    ],
 )
 def test_means_that_let_failed_blocks_slide_do_not_warn(changes):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         BlockModel.lattice(4, 3, Parameters(**changes))
+
+
+def test_blocks_with_their_own_dynamic_friction_do_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        BlockModel.lattice(4, 3, Parameters(**HELD), dynamic_friction=(0.4, 0.3))
+
+
+def test_parameters_take_keywords_only():
+    # the block fields come first since Parameters extends BlockParameters: a positional
+    # value would land elsewhere, so none is taken
+    with pytest.raises(TypeError):
+        Parameters(30.0)
 
 
 def test_a_block_held_by_kinetic_friction_counts_as_moving_and_stays_put():

@@ -12,7 +12,7 @@ from tqdm.auto import tqdm
 
 from . import _kernels as K
 from .dataset import PAPER_UNITS, build_dataset
-from .parameters import BOND_RULES, CUTOFF_TOLERANCE, BlockParameters, Parameters
+from .parameters import BOND_RULES, CUTOFF_TOLERANCE, BlockParameters, Parameters, warn_if_held
 from .surface import Surface
 
 #: Blocks closer than this fraction of the spacing mean the integration blew up.
@@ -193,6 +193,8 @@ class BlockModel:
         if not (break_force > 0):
             raise ValueError(f"break_force must be > 0 (inf: cutoff only), got {break_force!r}")
         if surface is None:
+            if dynamic_friction is None:  # the blocks will take the plane's
+                warn_if_held(params)
             surface = Surface.rough_plane(params, self._surface_bounds(), self._rng(1))
         elif not isinstance(surface, Surface):
             raise ValueError(f"surface must be a Surface, got {type(surface)!r}")

@@ -99,7 +99,7 @@ def _requirement(p):
     return require
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class BlockParameters(_ParameterSet):
     """What the block model itself uses: its step, pair law, drag and sticking speed.
 
@@ -107,6 +107,7 @@ class BlockParameters(_ParameterSet):
     ``surface``, and takes its masses, water and rates per block (the grid component's
     patches are built so). :class:`Parameters` adds the paper's lattice, rain and rough
     surface to these fields (it is a subclass); :attr:`Parameters.block` gives them alone.
+    Both take keywords only.
 
     Parameters
     ----------
@@ -135,7 +136,7 @@ class BlockParameters(_ParameterSet):
     bond_rule: str = "rest"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Parameters(BlockParameters):
     """Every quantity of the 2D block model (paper units unless told otherwise).
 
@@ -171,11 +172,9 @@ class Parameters(BlockParameters):
         kinetic friction still exceeds the pull (``mu_d,eff >= tan(alpha)`` on a force-free
         lattice) stays where it is: the kick never reverses a velocity, so from rest it
         gains none. It counts as moving (it has failed: paper eq. "condition") until it is
-        unloaded below its static threshold. A rough plane drawn from means that make every
-        failing block do so (``mu_slow < tan(alpha) <= mu_dlow``, or the same of the dry
-        pair) gives a ``UserWarning`` (:meth:`Surface.rough_plane
-        <landlab_mdslide.md.surface.Surface.rough_plane>`, which ``BlockModel.lattice``
-        uses).
+        unloaded below its static threshold. A ``BlockModel`` whose blocks take a rough plane
+        drawn from means that make every failing block do so (``mu_slow < tan(alpha) <=
+        mu_dlow`` under rain, or the same of the dry pair) warns (``UserWarning``).
     friction_sd : float
         Standard deviation of each friction coefficient between zones of the rough surface.
     cohesion_mean, cohesion_sd : float
@@ -276,15 +275,15 @@ def _check_paper(p: Parameters, require) -> None:
 def warn_if_held(p):
     """Warn when every block that fails at the mean friction is held by kinetic friction.
 
-    Called where the means make a surface (:meth:`Surface.rough_plane
-    <landlab_mdslide.md.surface.Surface.rough_plane>`); the grid component's blocks carry
-    their own dynamic friction, and its means are never drawn from.
+    Called where a :class:`~landlab_mdslide.md.model.BlockModel` draws its rough plane from
+    the means and its blocks take the plane's dynamic friction; the grid component's blocks
+    carry their own surface and dynamic friction.
     """
     tan_a = math.tan(p.slope_rad)
-    for end, static, kinetic, names in (
-        ("dry", p.mu_s, p.mu_d, "mu_s, mu_d"),
-        ("wet", p.mu_slow, p.mu_dlow, "mu_slow, mu_dlow"),
-    ):
+    ends = [("dry", p.mu_s, p.mu_d, "mu_s, mu_d")]
+    if p.water_ref < math.inf:  # the friction decays to the wet pair only under rain
+        ends.append(("wet", p.mu_slow, p.mu_dlow, "mu_slow, mu_dlow"))
+    for end, static, kinetic, names in ends:
         if static < tan_a <= kinetic:
             warnings.warn(
                 f"Parameters: {end} friction ({names}) = ({static:g}, {kinetic:g}) around "
@@ -292,19 +291,23 @@ def warn_if_held(p):
                 "its kinetic friction, flagged moving at zero speed; kinetic friction below "
                 "tan(slope_deg) lets failed blocks slide",
                 UserWarning,
-                stacklevel=_caller_stacklevel(),
+                stacklevel=caller_stacklevel(),
             )
 
 
-def _caller_stacklevel():
-    """``stacklevel`` of the first frame outside the block model's package.
+#: The ``landlab_mdslide`` package's directory: warnings name the first frame outside it.
+_PACKAGE_DIR = os.path.join(os.path.dirname(os.path.dirname(__file__)), "")
 
-    ``BlockModel.lattice(...)`` and ``BlockModel(...)`` reach the check through different
-    frames; a warning should name the user's line either way.
+
+def caller_stacklevel():
+    """``stacklevel`` that names the first frame outside the ``landlab_mdslide`` package.
+
+    Public calls reach a warning through different frames (``BlockModel.lattice(...)`` and
+    ``BlockModel(...)``; ``run_one_step`` and its helpers): it should name the user's line
+    either way. Call it from the function that calls :func:`warnings.warn`.
     """
-    package = os.path.dirname(__file__) + os.sep
-    frame, level = sys._getframe(1), 1  # the warning's own function is level 1
-    while frame is not None and frame.f_code.co_filename.startswith(package):
+    frame, level = sys._getframe(2), 2  # the caller of warnings.warn is level 1
+    while frame is not None and frame.f_code.co_filename.startswith(_PACKAGE_DIR):
         frame, level = frame.f_back, level + 1
     return level
 

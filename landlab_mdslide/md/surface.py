@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .parameters import Parameters, warn_if_held
+from .parameters import Parameters
 
 #: The largest rough plane :meth:`Surface.rough_plane` makes (bytes).
 MAX_SURFACE_BYTES = 4 * 2**30
@@ -149,8 +149,9 @@ class Surface:
         The draws are the paper's, independent, so a zone's kinetic friction may exceed its
         static one (``mu_dlow > mu_slow`` in about a quarter of the paper preset's zones). A
         block that fails there while its kinetic friction exceeds the pull stays put, flagged
-        moving (see :class:`Parameters`). Means that make every failing block do so
-        (``mu_slow < tan(alpha) <= mu_dlow``, or the dry pair alike) give a ``UserWarning``.
+        moving (see :class:`Parameters`). A :class:`~landlab_mdslide.md.model.BlockModel`
+        drawing its plane from means that make every failing block do so (``mu_slow <
+        tan(alpha) <= mu_dlow`` under rain, or the dry pair alike) warns.
 
         Parameters
         ----------
@@ -171,7 +172,6 @@ class Surface:
                 f"{MAX_SURFACE_BYTES / 2**30:.0f} GiB): use larger zones"
             )
         nx, ny = int(nx_f), int(ny_f)
-        warn_if_held(params)
         means = (params.mu_s, params.mu_slow, params.mu_d, params.mu_dlow)
         draws = [rng.normal(m, params.friction_sd, (nx, ny)) for m in means]
         cohesion = rng.normal(params.cohesion_mean, params.cohesion_sd, (nx, ny))
