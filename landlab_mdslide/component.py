@@ -17,7 +17,7 @@ from . import patches as pt
 from . import soil_water as sw
 from .burst import burst
 from .ledger import SoilLedger
-from .md.parameters import caller_stacklevel
+from .md._callers import caller_stacklevel
 from .state import read_state, write_state
 from .terrain import valid_nodes
 

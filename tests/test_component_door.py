@@ -83,12 +83,18 @@ BAD_FIELDS = [
 ]
 
 
-def bad_grid(field, value):
+def grid_with(field):
+    """The planar grid, with ``field`` added at a valid value if it is not there."""
     grid = planar()
     if field == "mass__wasting_id":
         grid.add_zeros(field, at="node", dtype=int)
     elif field not in grid.at_node:
         grid.add_full(field, {"soil__density": 1800.0}.get(field, 0.5), at="node")
+    return grid
+
+
+def bad_grid(field, value):
+    grid = grid_with(field)
     grid.at_node[field][7] = value  # an open (core) node
     return grid
 
@@ -107,11 +113,7 @@ def test_bad_input_field_is_refused_at_construction_and_changes_nothing(
 
 @pytest.mark.parametrize(("field", "value", "error", "match"), BAD_FIELDS[::3])
 def test_construction_raises_the_message_of_run_one_step(field, value, error, match):
-    grid = planar()
-    if field == "mass__wasting_id":
-        grid.add_zeros(field, at="node", dtype=int)
-    elif field not in grid.at_node:
-        grid.add_full(field, {"soil__density": 1800.0}.get(field, 0.5), at="node")
+    grid = grid_with(field)
     slider = MDShallowLandslider(grid)
     grid.at_node[field][7] = value
     with pytest.raises(error) as at_step:

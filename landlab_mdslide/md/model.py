@@ -1016,8 +1016,7 @@ class BlockModel:
                 f"dt < {2.0 * float(self._blocks[K.MASS][k] / self._blocks[K.DRAG][k]):.3g}"
             )
         limit = self.stable_dt()
-        if not self.params.dt < limit:
-            p = self.params
+        if not p.dt < limit:
             raise ValueError(
                 f"{type(p).__name__}.dt = {p.dt!r} is beyond the stability limit {limit:.3g} of "
                 f"the bonds (stiffness = {p.stiffness!r}, exponent = {p.exponent!r}, lightest "

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
-import sys
 import warnings
 from dataclasses import dataclass, fields
+
+from ._callers import caller_stacklevel
 
 #: Relative tolerance that makes the pair cutoff inclusive: a lattice diagonal at
 #: exactly ``sqrt(2) * spacing`` counts as inside a ``sqrt(2) * spacing`` cutoff.
@@ -23,8 +23,41 @@ _CHOICES = {"bond_rule": BOND_RULES}
 _ADDED_LATER = ("bond_rule",)
 
 
-class _ParameterSet:
-    """What both parameter sets do: coerce and validate once, copy, and go to attributes."""
+@dataclass(frozen=True, kw_only=True)
+class BlockParameters:
+    """What the block model itself uses: its step, pair law, drag and sticking speed.
+
+    A :class:`BlockModel <landlab_mdslide.md.model.BlockModel>` built on these needs its
+    ``surface``, and takes its masses, water and rates per block (the grid component's
+    patches are built so). :class:`Parameters` adds the paper's lattice, rain and rough
+    surface to these fields (it is a subclass); :attr:`Parameters.block` gives them alone.
+    Both take keywords only.
+
+    Parameters
+    ----------
+    dt, spacing, stiffness, exponent, cutoff, viscosity, v_threshold, bond_rule
+        As in :class:`Parameters`; ``viscosity`` is the default per-block drag.
+
+    Examples
+    --------
+    >>> BlockParameters(dt=0.005).replace(spacing=2.0, cutoff=3.0).cutoff
+    3.0
+    >>> BlockParameters(spacing=2.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: BlockParameters.cutoff = 1.4142135623730951 is invalid: the cutoff must be >= ...
+    >>> PAPER.block == BlockParameters()
+    True
+    """
+
+    dt: float = 0.01
+    spacing: float = 1.0
+    stiffness: float = 4.0
+    exponent: float = 1.0
+    cutoff: float = math.sqrt(2.0)
+    viscosity: float = 0.01
+    v_threshold: float = 0.001
+    bond_rule: str = "rest"
 
     def __post_init__(self):
         name = type(self).__name__
@@ -42,7 +75,7 @@ class _ParameterSet:
             if not math.isfinite(value):
                 raise ValueError(f"{name}.{f.name} must be finite, got {value!r}")
             object.__setattr__(self, f.name, float(value))
-        self._check(_requirement(self))
+        self._check()
 
     def replace(self, **changes):
         """Return a copy with ``changes`` applied (validated again)."""
@@ -78,8 +111,15 @@ class _ParameterSet:
             values[f.name] = str(value) if f.name in _CHOICES else float(value)
         return cls(**values)
 
-    def _check(self, require):
-        """Check the block model's own requirements (both sets hold these fields)."""
+    def _require(self, ok: bool, name: str, rule: str) -> None:
+        if not ok:
+            raise ValueError(
+                f"{type(self).__name__}.{name} = {getattr(self, name)!r} is invalid: {rule}"
+            )
+
+    def _check(self):
+        """Check the block model's own requirements."""
+        require = self._require
         require(self.dt > 0.0, "dt", "the time step must be > 0")
         require(self.spacing > 0.0, "spacing", "the lattice spacing must be > 0")
         for name in ("stiffness", "viscosity", "v_threshold"):
@@ -87,53 +127,6 @@ class _ParameterSet:
         require(self.exponent > 0.0, "exponent", "the pair-law exponent b must be > 0")
         spacing = self.spacing
         require(self.cutoff >= spacing, "cutoff", f"the cutoff must be >= spacing = {spacing}")
-
-
-def _requirement(p):
-    def require(ok: bool, name: str, rule: str) -> None:
-        if not ok:
-            raise ValueError(
-                f"{type(p).__name__}.{name} = {getattr(p, name)!r} is invalid: {rule}"
-            )
-
-    return require
-
-
-@dataclass(frozen=True, kw_only=True)
-class BlockParameters(_ParameterSet):
-    """What the block model itself uses: its step, pair law, drag and sticking speed.
-
-    A :class:`BlockModel <landlab_mdslide.md.model.BlockModel>` built on these needs its
-    ``surface``, and takes its masses, water and rates per block (the grid component's
-    patches are built so). :class:`Parameters` adds the paper's lattice, rain and rough
-    surface to these fields (it is a subclass); :attr:`Parameters.block` gives them alone.
-    Both take keywords only.
-
-    Parameters
-    ----------
-    dt, spacing, stiffness, exponent, cutoff, viscosity, v_threshold, bond_rule
-        As in :class:`Parameters`; ``viscosity`` is the default per-block drag.
-
-    Examples
-    --------
-    >>> BlockParameters(dt=0.005).replace(spacing=2.0, cutoff=3.0).cutoff
-    3.0
-    >>> BlockParameters(spacing=2.0)
-    Traceback (most recent call last):
-    ...
-    ValueError: BlockParameters.cutoff = 1.4142135623730951 is invalid: the cutoff must be >= ...
-    >>> PAPER.block == BlockParameters()
-    True
-    """
-
-    dt: float = 0.01
-    spacing: float = 1.0
-    stiffness: float = 4.0
-    exponent: float = 1.0
-    cutoff: float = math.sqrt(2.0)
-    viscosity: float = 0.01
-    v_threshold: float = 0.001
-    bond_rule: str = "rest"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -253,23 +246,22 @@ class Parameters(BlockParameters):
         """The fields the block model itself uses, as :class:`BlockParameters`."""
         return BlockParameters(**{f.name: getattr(self, f.name) for f in fields(BlockParameters)})
 
-    def _check(self, require):
-        super()._check(require)  # the block model's fields first
-        _check_paper(self, require)
-
-
-def _check_paper(p: Parameters, require) -> None:
-    """Check the paper preset's requirements beyond the block model's own."""
-    require(0.0 <= p.slope_deg < 90.0, "slope_deg", "the slope must lie in [0, 90) degrees")
-    require(p.g >= 0.0, "g", "gravity must be >= 0")
-    require(p.mass_mean > 0.0, "mass_mean", "the mean block mass must be > 0")
-    for name in ("mass_sd", "friction_sd", "cohesion_sd"):
-        require(getattr(p, name) >= 0.0, name, "a standard deviation must be >= 0")
-    for name in ("water_per_step", "w0", "cohesion_mean", "mu_s", "mu_slow", "mu_d", "mu_dlow"):
-        require(getattr(p, name) >= 0.0, name, "must be >= 0")
-    require(p.mu_slow <= p.mu_s, "mu_slow", f"wet static friction must be <= mu_s = {p.mu_s}")
-    require(p.mu_dlow <= p.mu_d, "mu_dlow", f"wet dynamic friction must be <= mu_d = {p.mu_d}")
-    require(p.zone_size > 0.0, "zone_size", "the zone size must be > 0")
+    def _check(self):
+        """Check the block model's requirements, then the paper preset's own."""
+        super()._check()
+        require = self._require
+        require(0.0 <= self.slope_deg < 90.0, "slope_deg", "the slope must lie in [0, 90) degrees")
+        require(self.g >= 0.0, "g", "gravity must be >= 0")
+        require(self.mass_mean > 0.0, "mass_mean", "the mean block mass must be > 0")
+        for name in ("mass_sd", "friction_sd", "cohesion_sd"):
+            require(getattr(self, name) >= 0.0, name, "a standard deviation must be >= 0")
+        nonnegative = ("water_per_step", "w0", "cohesion_mean", "mu_s", "mu_slow", "mu_d")
+        for name in (*nonnegative, "mu_dlow"):
+            require(getattr(self, name) >= 0.0, name, "must be >= 0")
+        mu_s, mu_d = self.mu_s, self.mu_d
+        require(self.mu_slow <= mu_s, "mu_slow", f"wet static friction must be <= mu_s = {mu_s}")
+        require(self.mu_dlow <= mu_d, "mu_dlow", f"wet dynamic friction must be <= mu_d = {mu_d}")
+        require(self.zone_size > 0.0, "zone_size", "the zone size must be > 0")
 
 
 def warn_if_held(p):
@@ -293,23 +285,6 @@ def warn_if_held(p):
                 UserWarning,
                 stacklevel=caller_stacklevel(),
             )
-
-
-#: The ``landlab_mdslide`` package's directory: warnings name the first frame outside it.
-_PACKAGE_DIR = os.path.join(os.path.dirname(os.path.dirname(__file__)), "")
-
-
-def caller_stacklevel():
-    """``stacklevel`` that names the first frame outside the ``landlab_mdslide`` package.
-
-    Public calls reach a warning through different frames (``BlockModel.lattice(...)`` and
-    ``BlockModel(...)``; ``run_one_step`` and its helpers): it should name the user's line
-    either way. Call it from the function that calls :func:`warnings.warn`.
-    """
-    frame, level = sys._getframe(2), 2  # the caller of warnings.warn is level 1
-    while frame is not None and frame.f_code.co_filename.startswith(_PACKAGE_DIR):
-        frame, level = frame.f_back, level + 1
-    return level
 
 
 #: The paper preset (the defaults), under a name.
