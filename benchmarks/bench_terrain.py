@@ -26,11 +26,13 @@ Per case: the wall time of the run (component construction and all steps; loadin
 is reported apart), with the CPU time of this process and the 1-minute load average before
 and after (they tell whether other work shared the cores); the most blocks active at once
 (summed over the patches, looked at before every burst round) and the blocks seeded in all;
-the particle-steps; the wall time spent in the block-model bursts (the rest is the
-component's work on the grid: screening, seeding, writing back); and the peak memory: the
-``tracemalloc`` peak of the case, grid included, and the process's peak resident set
-(``getrusage`` ``ru_maxrss``, the whole process so far; for the cluster run, the largest
-worker's too).
+the particle-steps; the wall time spent in the block-model bursts and in the soil water's
+flow routing (the rest is the component's other work on the grid: screening, seeding,
+writing back); and the peak memory: the ``tracemalloc`` peak of the case, grid included, and
+the process's peak resident set (``getrusage`` ``ru_maxrss``, the whole process so far; for
+the cluster run, the largest worker's too). tracemalloc slows Python-heavy work (Landlab's
+MFD routing several times over): ``--no-tracemalloc`` times without it (no peak then), and
+``--flow-director`` passes the component's ``flow_director`` (default its own, MFD).
 
 Particle-steps are measured, not estimated: the component's ``_run_bursts``,
 ``_seed_groups`` and ``_entrain`` are wrapped on the instance (its code is untouched), and
@@ -43,6 +45,7 @@ loaded by a small run before any clock starts.
     python benchmarks/bench_terrain.py                    # table
     python benchmarks/bench_terrain.py --json out.json    # table and JSON
     python benchmarks/bench_terrain.py --cases a b --quick
+    python benchmarks/bench_terrain.py --cases c --no-tracemalloc --flow-director D8
 """
 
 from __future__ import annotations
@@ -83,6 +86,11 @@ SYNTHETIC_STORM = dict(rain_mm_per_hr=5.0, hours=6)
 # ------------------------------------------------------------------------ measuring
 
 
+#: Set by ``main``: trace memory (``--no-tracemalloc`` clears it), and component keywords
+#: every case adds (``--flow-director``).
+SETTINGS = {"trace_memory": True, "component": {}}
+
+
 class Probe:
     """Blocks and particle-steps of one component, from wrappers set on the instance."""
 
@@ -95,9 +103,10 @@ class Probe:
         self.bursts = 0
         self.rounds = 0
         self.burst_s = 0.0  # wall time inside the bursts (serial: the block model itself)
+        self.routing_s = 0.0  # wall time in the soil water's flow routing
         self.exact = all(
             hasattr(slider, name)
-            for name in ("_run_bursts", "_seed_groups", "_entrain", "_patches")
+            for name in ("_run_bursts", "_seed_groups", "_entrain", "_patches", "_routing_now")
         )
         if self.exact:
             self._wrap()
@@ -131,7 +140,16 @@ class Probe:
 
             return wrapper
 
+        routing_now = slider._routing_now
+
+        def timed_routing():
+            start = time.perf_counter()
+            out = routing_now()
+            self.routing_s += time.perf_counter() - start
+            return out
+
         slider._run_bursts = counted_bursts
+        slider._routing_now = timed_routing
         slider._seed_groups = counted(seed_groups)
         slider._entrain = counted(entrain)
 
@@ -157,6 +175,7 @@ class Probe:
             "bursts": self.bursts,
             "burst_rounds": self.rounds,
             "burst_s": self.burst_s if self.exact else None,
+            "routing_s": self.routing_s if self.exact else None,
         }
 
 
@@ -193,6 +212,7 @@ def maxrss_mib():
 def run_case(build, steps, **component_kwargs):
     """Build the grid, make the component, run ``steps`` (a list of ``(dt, before)``, where
     ``before(grid)`` sets the forcing); time, memory and probe figures plus the grid."""
+    component_kwargs = {**SETTINGS["component"], **component_kwargs}
     with QuietCounter() as quiet:
         return _run_case(
             build, steps, None if component_kwargs.get("client") else quiet, **component_kwargs
@@ -200,7 +220,9 @@ def run_case(build, steps, **component_kwargs):
 
 
 def _run_case(build, steps, quiet, **component_kwargs):
-    tracemalloc.start()
+    trace = SETTINGS["trace_memory"]
+    if trace:
+        tracemalloc.start()
     start = time.perf_counter()
     grid = build()
     setup_s = time.perf_counter() - start
@@ -216,8 +238,9 @@ def _run_case(build, steps, quiet, **component_kwargs):
             before(grid)
             probe.run_one_step(dt)
     run_s, cpu_s = time.perf_counter() - start, time.process_time() - cpu
-    peak = tracemalloc.get_traced_memory()[1]
-    tracemalloc.stop()
+    peak = tracemalloc.get_traced_memory()[1] if trace else None
+    if trace:
+        tracemalloc.stop()
     if quiet is not None:
         quiet.probe = None
     figures = {
@@ -228,7 +251,8 @@ def _run_case(build, steps, quiet, **component_kwargs):
         "load_avg_1min": [load, os.getloadavg()[0]],
         "nodes": int(grid.number_of_nodes),
         "core_nodes": int(grid.core_nodes.size),
-        "tracemalloc_peak_mib": peak / 2**20,
+        "tracemalloc_peak_mib": None if peak is None else peak / 2**20,
+        "component_options": dict(SETTINGS["component"]),
         "maxrss_mib": maxrss_mib(),
         "exported_m3": float(slider.exported_volume),
         "warnings": sorted({str(w.message)[:160] for w in caught}),
@@ -466,7 +490,8 @@ def _fmt(value, spec="", missing="-"):
 def print_row(row):
     line = (
         f"{row['label']}: run {row['run_s']:.2f} s (of which bursts "
-        f"{_fmt(row['burst_s'], '.2f')} s in {row['burst_rounds']} rounds; this process's "
+        f"{_fmt(row['burst_s'], '.2f')} s in {row['burst_rounds']} rounds, routing "
+        f"{_fmt(row['routing_s'], '.2f')} s; this process's "
         f"CPU {row['cpu_s']:.2f} s; grid {row['setup_s']:.2f} s; load "
         f"{row['load_avg_1min'][0]:.1f} -> {row['load_avg_1min'][1]:.1f}), "
         f"blocks max {row['max_blocks']:,}, seeded {_fmt(row['seeded_blocks'], ',')}, "
@@ -476,7 +501,8 @@ def print_row(row):
         line += f"; >= {row['skipped_particle_steps']:.3g} crossed by the quiescent skip"
     line += (
         f"), md dt {row['md_dt_s'] * 1e3:.2f} ms, tracemalloc peak "
-        f"{row['tracemalloc_peak_mib']:.0f} MiB, maxrss {row['maxrss_mib']:.0f} MiB"
+        f"{_fmt(row['tracemalloc_peak_mib'], '.0f', 'off')} MiB, maxrss "
+        f"{row['maxrss_mib']:.0f} MiB"
     )
     if "worker_maxrss_mib" in row:
         line += f" (largest worker {row['worker_maxrss_mib']:.0f} MiB)"
@@ -527,7 +553,17 @@ def main(argv=None):
         "--data", type=pathlib.Path, default=DATA, help="folder of the Mt. St. Helens rasters"
     )
     parser.add_argument("--json", help="also write the results to this JSON file")
+    parser.add_argument(
+        "--no-tracemalloc", action="store_true", help="time without tracing memory (no peak)"
+    )
+    parser.add_argument(
+        "--flow-director", help="the component's flow_director for every case (MFD, D8, ...)"
+    )
     args = parser.parse_args(argv)
+    SETTINGS["trace_memory"] = not args.no_tracemalloc
+    SETTINGS["component"] = (
+        {} if args.flow_director is None else {"flow_director": args.flow_director}
+    )
     cases = list(dict.fromkeys(ALIASES.get(c, c) for c in args.cases))
     _warm_up()
     rows, skipped = [], []
