@@ -85,3 +85,23 @@ def test_an_overlap_names_both_remedies_and_the_barrier(free_params):
 def test_zones_too_small_to_allocate_are_refused_before_allocating():
     with pytest.raises(ValueError, match=r"zone_size = 1e-06 makes .* GiB of surface"):
         BlockModel.lattice(10, 10, PAPER.replace(zone_size=1e-6))
+
+
+def test_block_arrays_that_share_memory_are_refused_before_a_step():
+    # the kernels are compiled noalias: two arrays over one buffer would give wrong forces
+    model = BlockModel.lattice(6, 4, PAPER, seed=1)
+    model.vy = model.vx
+    x_before = model.x.copy()
+    with pytest.raises(ValueError, match="share memory"):
+        model.advance(10)
+    assert model.step == 0
+    np.testing.assert_array_equal(model.x, x_before)
+
+
+def test_disjoint_tells_overlapping_views_from_separate_arrays():
+    from landlab_mdslide.md._noalias import disjoint
+
+    base = np.zeros((3, 5))
+    assert disjoint([base[0], base[1], base[2], np.zeros(5)])
+    assert not disjoint([base[0], base[0, 2:]])
+    assert disjoint([base[0], np.zeros(0), np.zeros(0)])

@@ -66,6 +66,7 @@ from types import FunctionType
 import numpy as np
 from numba import njit, prange
 
+from ._noalias import NoAliasCompiler
 from .forces import (
     friction_at,
     friction_floor,
@@ -204,7 +205,7 @@ def _is_outlet(x, y, surf, geom):
     return surf[ix, iy, WALL] == 2.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def zones_of(x, y, geom, nsx, nsy):
     """Clamped zone indices of many points: the lookup the kernels use, for Python callers."""
     ix = np.empty(x.size, np.int64)
@@ -223,7 +224,13 @@ def _water(i, step, clock, blocks):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
+def _decay(i, water, blocks):
+    """Wetting factor of block ``i`` holding ``water`` (paper eqs. 3-4, :func:`wetting_decay`)."""
+    return wetting_decay(water, blocks[WATER_REF, i])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _block_terms(i, water, decay, x, y, vx, vy, fx, fy, blocks, surf, geom):
     """Active force, static threshold and dynamic-friction deceleration of block ``i``.
 
     Paper eq. "condition": ``F_a = F_g + sum_j F_ij - mu v`` with ``F_g = m* g_t`` (eq. 1,
@@ -233,11 +240,11 @@ def _block_terms(i, water, x, y, vx, vy, fx, fy, blocks, surf, geom):
     paper drops ``g``; its direction is applied by :func:`_kick`), plus, for the Voellmy law
     of the grid component, the turbulent term ``g |v|^2 / (xi h)`` with the velocity ``(vx,
     vy)`` passed in (the half-step velocity). The zone's cohesion is scaled by the block's
-    ``area`` (1 in paper mode, where cohesion is a force per block).
+    ``area`` (1 in paper mode, where cohesion is a force per block). ``decay`` is the
+    wetting factor of ``water`` (:func:`_decay`).
     """
     ix, iy = _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
     m_star = blocks[MASS, i] + water
-    decay = wetting_decay(water, blocks[WATER_REF, i])
     mu_s = friction_at(surf[ix, iy, MU_S], surf[ix, iy, MU_SLOW], decay)
     if blocks[MU_DYN_DRY, i] >= 0.0:  # the moving soil carries its own rheology
         mu_d = friction_at(blocks[MU_DYN_DRY, i], blocks[MU_DYN_WET, i], decay)
@@ -313,7 +320,7 @@ def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
     return vx + h * ax * scale, vy + h * ay * scale
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _drift_by_walls(x0, y0, vx, vy, dt, surf, geom, max_move):
     """Drift ``x += dt v'`` from ``(x0, y0)`` that never ends in, or crosses, a wall zone.
 
@@ -382,7 +389,7 @@ def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
     return -c * v_n / r
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y):
     """Force of bonds ``lo:hi`` on their lower block into ``fb_x, fb_y`` (0: a broken bond).
 
@@ -399,42 +406,54 @@ def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, 
     and the first bond whose blocks are closer than ``min_distance`` (-1: none; the pass
     stops there).
     """
+    b = fparams[EXPONENT]
+    damped = fparams[CONTACT_DAMPING] > 0.0
+    # the common laws get loops of their own, with the law's branches folded away
+    if b == 1.0 and not damped:
+        return _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, 1.0, False)
+    return _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b, damped)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b, damped):
+    """The loop of :func:`bond_forces_range`, for pair-law exponent ``b`` and ``damped``."""
     bond_i, bond_j, rest_kind, bond_alive, rest_table = (
         bonds[0], bonds[1], bonds[2], bonds[3], bonds[7]
     )  # fmt: skip
-    spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
+    spacing, k, _, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
         _pair_terms(fparams)
     )
-    damped = zeta > 0.0
     broken = 0
-    for m in range(lo, hi):
-        if bond_alive[m] == 0:
-            fb_x[m] = 0.0
-            fb_y[m] = 0.0
-            continue
-        i, j = bond_i[m], bond_j[m]
+    close = hi
+    # no branch leaves the loop, and broken bonds are computed and discarded, so that it
+    # vectorises (the indexed loads become gathers: see ._noalias); unsigned indices spare
+    # numba's wraparound of negative ones, which the vectoriser does not see through
+    for m in range(np.uint64(lo), np.uint64(hi)):
+        i, j = np.uint32(bond_i[m]), np.uint32(bond_j[m])
         dx = x[i] - x[j]
         dy = y[i] - y[j]
         r = math.sqrt(dx * dx + dy * dy)
-        if r < r_min:
-            return broken, m
+        close = min(close, np.int64(m) if r < r_min else hi)
         inv_r = 1.0 / r
         rest = rest_table[rest_kind[m]]
         scale = min(kscale[i], kscale[j])
         f = pair_force_per_length(inv_r, rest, k * scale, b)
         r_break = r_cut if cutoff_rule else rest * stretch_max
-        if r > r_break or -f * r > break_force * scale:
-            bond_alive[m] = 0
-            broken += 1
+        alive = bond_alive[m] != 0
+        breaks = alive and (r > r_break or -f * r > break_force * scale)
+        if breaks:
             f = pair_force_per_length(inv_r, spacing, k * scale, b) if r <= r_contact else 0.0
         elif damped:
             f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
+        f = f if alive else 0.0
+        bond_alive[m] = 0 if breaks else bond_alive[m]
+        broken += 1 if breaks else 0
         fb_x[m] = f * dx
         fb_y[m] = f * dy
-    return broken, -1
+    return broken, (close if close < hi else -1)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def pair_forces_range(
     lo, hi, x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
 ):
@@ -457,18 +476,18 @@ def pair_forces_range(
     )
     damped = zeta > 0.0
     r2_contact = r_contact * r_contact
-    for i in range(lo, hi):
+    for i in range(np.uint64(lo), np.uint64(hi)):  # unsigned: see bond_forces_range
         gx = 0.0
         gy = 0.0
-        for m in range(out_ptr[i], out_ptr[i + 1]):  # bonds to higher blocks: ids in a row
-            gx += fb_x[m]
+        for m in range(np.uint32(out_ptr[i]), np.uint32(out_ptr[i + 1])):  # bonds to higher
+            gx += fb_x[m]  # blocks: ids in a row
             gy += fb_y[m]
-        for s in range(in_ptr[i], in_ptr[i + 1]):  # bonds to lower blocks
-            gx -= fb_x[in_id[s]]
-            gy -= fb_y[in_id[s]]
+        for s in range(np.uint32(in_ptr[i]), np.uint32(in_ptr[i + 1])):  # to lower blocks
+            gx -= fb_x[np.uint32(in_id[s])]
+            gy -= fb_y[np.uint32(in_id[s])]
         xi, yi, ki = x[i], y[i], kscale[i]
-        for s in range(nbr_ptr[i], nbr_ptr[i + 1]):  # contacts
-            j = nbr_j[s]
+        for s in range(np.uint32(nbr_ptr[i]), np.uint32(nbr_ptr[i + 1])):  # contacts
+            j = np.uint32(nbr_j[s])
             dx = xi - x[j]
             dy = yi - y[j]
             r2 = dx * dx + dy * dy
@@ -476,7 +495,7 @@ def pair_forces_range(
                 continue
             r = math.sqrt(r2)
             if r < r_min:
-                return i, j
+                return np.int64(i), np.int64(j)
             f = pair_force_per_length(1.0 / r, spacing, k * min(ki, kscale[j]), b)
             if damped and r < spacing:
                 f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
@@ -487,7 +506,7 @@ def pair_forces_range(
     return -1, -1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def pair_forces(x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, info):
     """Pair forces of all blocks into ``fx, fy`` (bonds, then gathered per block), one pass.
 
@@ -531,7 +550,7 @@ def _cell_keys(x, y, r_max):
     return keys, ncy
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _column_starts(skeys, ncy):
     """Return where each sorted block's 3 x 3 neighbourhood starts, column by column.
 
@@ -630,7 +649,7 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
 # ------------------------------------------------------------------ energy, loads, records
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
     """Total pair energy: intact bonds about their rest length, other pairs in contact."""
     bond_i, bond_j, rest_kind, bond_alive, rest_table = (
@@ -661,19 +680,19 @@ def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
     return energy
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def block_loads(clock, x, y, vx, vy, fx, fy, blocks, surf, geom, out_force, out_threshold):
     """Per block, ``|F_a|`` and the static threshold ``F_s + c'`` of the current state."""
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
         _, fa_x, fa_y, threshold, _ = _block_terms(
-            i, w, x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
+            i, w, _decay(i, w, blocks), x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
         )
         out_force[i] = _norm(fa_x, fa_y)
         out_threshold[i] = threshold
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, records):
     rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar = records
     kinetic = 0.0
@@ -706,7 +725,7 @@ def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, ener
 # ------------------------------------------------------------------ the quiescent skip
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
     """Return the per-block constants of the skip's search.
 
@@ -725,7 +744,7 @@ def _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom):
     return rate, g_t, g_n, mu_floor, _norm(fx[i], fy[i]), surf[ix, iy, COHESION] * blocks[AREA, i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
     """First step in ``(step, step_end]`` at which a static block would start to move.
 
@@ -745,7 +764,7 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
         rate = _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom)[0]
         w = _water(i, step + 1, clock, blocks)
         m_star, fa_x, fa_y, threshold, _ = _block_terms(
-            i, w, x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
+            i, w, _decay(i, w, blocks), x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
         )
         if _loaded(fa_x, fa_y, threshold):
             first[i] = step + 1
@@ -765,7 +784,7 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
         while k < best:
             w = _water(i, k, clock, blocks)
             m_star, fa_x, fa_y, threshold, _ = _block_terms(
-                i, w, x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
+                i, w, _decay(i, w, blocks), x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
             )
             if _loaded(fa_x, fa_y, threshold):
                 best = k
@@ -797,7 +816,7 @@ def _edge_pass(moving, x, y, geom, nsx, nsy):
     return first
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _kick_drift_chunk(
     lo, hi, moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move
 ):
@@ -874,7 +893,7 @@ def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom
     return min(math.sqrt(longest2), spread), bad
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _forces_and_update_chunk(
     lo,
     hi,
@@ -912,6 +931,7 @@ def _forces_and_update_chunk(
     stopped = 0
     close = n
     bad = n
+    last_water, last_ref, decay = math.nan, math.nan, 1.0
     if recompute:
         first, _ = pair_forces_range(
             lo,
@@ -946,8 +966,11 @@ def _forces_and_update_chunk(
                 moving[i] = 0
                 stopped += 1
             continue
+        w_ref = blocks[WATER_REF, i]
+        if w != last_water or w_ref != last_ref:  # blocks in a row share their water: one
+            last_water, last_ref, decay = w, w_ref, wetting_decay(w, w_ref)  # exp for all
         m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
-            i, w, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
+            i, w, decay, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
         )
         if walls:
             if fa_x != 0.0 and _is_wall(x[i] + math.copysign(probe, fa_x), y[i], surf, geom):
@@ -1147,7 +1170,7 @@ def advance(
     return OK, nbr_j
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _close_partner(i, x, y, bonds, nbr_ptr, nbr_j, fparams):
     """Return the block that came closer than ``min_distance`` to block ``i`` (-1: none)."""
     bond_i, bond_j, bond_alive, out_ptr, in_ptr, in_id = (
@@ -1168,7 +1191,7 @@ def _close_partner(i, x, y, bonds, nbr_ptr, nbr_j, fparams):
     return -1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def prime(clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, fparams, counters, info):
     """Compute the forces and accelerations of the current state (before the first step).
 
@@ -1200,7 +1223,7 @@ def prime(clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, fparam
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
         m_star, fa_x, fa_y, _, a_fric = _block_terms(
-            i, w, x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
+            i, w, _decay(i, w, blocks), x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
         )
         ax[i] = fa_x / m_star
         ay[i] = fa_y / m_star
@@ -1217,7 +1240,7 @@ def _compile(py_func, namespace, suffix, parallel):
     func = FunctionType(py_func.__code__, namespace, name, py_func.__defaults__)
     func.__qualname__ = name
     func.__doc__ = py_func.__doc__
-    return njit(cache=True, parallel=parallel, error_model="numpy")(func)
+    return njit(cache=True, parallel=parallel, error_model="numpy", pipeline_class=NoAliasCompiler)(func)
 
 
 _PASSES = (_cell_keys, _neighbour_counts, _edge_pass, _kick_drift, _forces_and_update)

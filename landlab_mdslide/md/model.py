@@ -11,6 +11,7 @@ import xarray as xr
 from tqdm.auto import tqdm
 
 from . import _kernels as K
+from ._noalias import disjoint
 from .dataset import PAPER_UNITS, build_dataset
 from .parameters import BOND_RULES, CUTOFF_TOLERANCE, BlockParameters, Parameters, warn_if_held
 from .surface import Surface
@@ -773,6 +774,7 @@ class BlockModel:
         return records
 
     def _run_chunks(self, kernel, rows, end, chunk, record_every, n_rec, progress, n_steps):
+        self._check_disjoint(rows)
         with tqdm(total=n_steps, disable=not progress, desc="block model", unit="step") as bar:
             while self.step < end:
                 target = min(end, self.step + chunk)
@@ -934,6 +936,21 @@ class BlockModel:
             self._info,
         )
         self._raise_on(status)
+
+    def _check_disjoint(self, rows):
+        """Refuse to run on arrays that share memory: the kernels are compiled ``noalias``.
+
+        Every array is a copy of its own, so only arrays swapped in from outside can break
+        this (``model.x = model.y``).
+        """
+        arrays = [*self._state()[:9], *self._state()[11:], *self._bonds, *rows, self._blocks]
+        arrays += [self._nbr_ptr, self._nbr_j, self._clock, self._nlist, self._drift]
+        arrays += [self._counters, self._info, self._fparams]
+        if not disjoint(arrays):
+            raise ValueError(
+                "the block arrays share memory (were x, y, vx or vy given the same array?): "
+                "each must be an array of its own"
+            )
 
     def _state(self):
         """Return the per-block arrays the kernels update, in their order.
