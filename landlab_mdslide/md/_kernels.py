@@ -382,8 +382,6 @@ def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
     conserves momentum while it dissipates energy.
     """
     v_n = ((vx[i] - vx[j]) * dx + (vy[i] - vy[j]) * dy) / r
-    if v_n == 0.0:
-        return 0.0
     m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
     c = 2.0 * zeta * math.sqrt(k * min(kscale[i], kscale[j]) / spacing * m_eff)
     return -c * v_n / r
@@ -403,20 +401,27 @@ def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, 
     thickness in the grid component, so a thin block's bonds are as soft as it is light);
     with ``contact_damping`` each intact bond adds :func:`_dashpot`. Each bond is computed
     once, by itself, so the pass runs in any order. Returns ``(broken, m)``: bonds broken,
-    and the first bond whose blocks are closer than ``min_distance`` (-1: none; the pass
-    stops there).
+    and the first bond whose blocks are closer than ``min_distance`` (-1: none; the caller
+    stops the run there).
     """
     b = fparams[EXPONENT]
     damped = fparams[CONTACT_DAMPING] > 0.0
-    # the common laws get loops of their own, with the law's branches folded away
-    if b == 1.0 and not damped:
-        return _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, 1.0, False)
+    # the 2-1 law, damped (the grid component) or not (the paper), gets loops of its own
+    # with the law's branches folded away
+    if b == 1.0 and damped:
+        return _bond_loop(
+            lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, 1.0, True
+        )
+    if b == 1.0:
+        return _bond_loop(
+            lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, 1.0, False
+        )
     return _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b, damped)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b, damped):
-    """The loop of :func:`bond_forces_range`, for pair-law exponent ``b`` and ``damped``."""
+    """Run the loop of :func:`bond_forces_range` for pair-law exponent ``b`` and ``damped``."""
     bond_i, bond_j, rest_kind, bond_alive, rest_table = (
         bonds[0], bonds[1], bonds[2], bonds[3], bonds[7]
     )  # fmt: skip
@@ -833,7 +838,7 @@ def _kick_drift_chunk(
     longest2 = 0.0
     dx_lo, dx_hi, dy_lo, dy_hi = math.inf, -math.inf, math.inf, -math.inf
     bad = n
-    for i in range(lo, hi):
+    for i in range(np.uint64(lo), np.uint64(hi)):  # unsigned: see bond_forces_range
         move2, bad_i = 0.0, n
         mx, my = 0.0, 0.0
         if moving[i]:
@@ -853,7 +858,7 @@ def _kick_drift_chunk(
                 my = ny_ - y0
                 move2 = mx * mx + my * my
             else:
-                bad_i = i
+                bad_i = np.int64(i)
         else:
             vhx[i] = 0.0
             vhy[i] = 0.0
@@ -953,7 +958,7 @@ def _forces_and_update_chunk(
         )
         if first >= 0:
             return 0, 0, first, n
-    for i in range(lo, hi):
+    for i in range(np.uint64(lo), np.uint64(hi)):  # unsigned: see bond_forces_range
         # written out: numba's inlining of a helper here compiles to a loop several times
         # slower (measured), as it does for the pair loops above
         w = _water(i, step, clock, blocks)
@@ -1001,7 +1006,7 @@ def _forces_and_update_chunk(
         vx[i] = nvx
         vy[i] = nvy
         if not (math.isfinite(nvx) and math.isfinite(nvy)):
-            bad = min(bad, i)
+            bad = min(bad, np.int64(i))
     return started, stopped, close, bad
 
 
@@ -1240,7 +1245,8 @@ def _compile(py_func, namespace, suffix, parallel):
     func = FunctionType(py_func.__code__, namespace, name, py_func.__defaults__)
     func.__qualname__ = name
     func.__doc__ = py_func.__doc__
-    return njit(cache=True, parallel=parallel, error_model="numpy", pipeline_class=NoAliasCompiler)(func)
+    options = {"cache": True, "error_model": "numpy", "pipeline_class": NoAliasCompiler}
+    return njit(parallel=parallel, **options)(func)
 
 
 _PASSES = (_cell_keys, _neighbour_counts, _edge_pass, _kick_drift, _forces_and_update)

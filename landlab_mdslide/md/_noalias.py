@@ -19,7 +19,7 @@ import numpy as np
 try:  # numpy >= 2
     from numpy.lib.array_utils import byte_bounds
 except ImportError:  # pragma: no cover - numpy 1.x
-    byte_bounds = np.byte_bounds
+    byte_bounds = np.byte_bounds  # noqa: NPY201
 from numba.core.compiler import CompilerBase, DefaultPassBuilder
 from numba.core.compiler_machinery import FunctionPass, register_pass
 from numba.core.untyped_passes import TranslateByteCode
@@ -57,4 +57,4 @@ def disjoint(arrays):
     (True, False)
     """
     spans = sorted(byte_bounds(a) for a in arrays if a.size)
-    return all(lo_next >= hi for (_, hi), (lo_next, _) in zip(spans, spans[1:]))
+    return all(lo_next >= hi for (_, hi), (lo_next, _) in zip(spans, spans[1:], strict=False))
