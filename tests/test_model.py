@@ -243,3 +243,39 @@ def test_advance_is_run_without_records():
     assert np.array_equal(a.trigger_time, b.trigger_time, equal_nan=True)
     with pytest.raises(ValueError, match="n_steps"):
         a.advance(-3)
+
+
+def test_a_broken_bond_is_a_contact_at_once_without_a_list_rebuild(free_params):
+    # a jostled lattice whose bonds break by force while their blocks are still in contact
+    # range: the pair's contact force comes from the bond pass until the list is next built
+    # (no rebuild for a break), and equals the list's contact force to round-off
+    rng = np.random.default_rng(7)
+    x, y = np.meshgrid(np.arange(6.0), np.arange(6.0))
+    n = x.size
+    model = BlockModel(
+        x.ravel(),
+        y.ravel(),
+        np.ones(n),
+        free_params,
+        vx=rng.normal(0.0, 0.4, n),
+        vy=rng.normal(0.0, 0.4, n),
+        break_force=0.4,
+    )
+    checked = 0
+    for _ in range(400):
+        before, ptr_before = model.n_broken, model._nbr_ptr.copy()
+        model.advance(1)
+        if model.n_broken == before:
+            continue
+        assert model._nlist[1] == 0  # no rebuild pending for the break
+        if model._drift[0] > 0.0:  # the list was not rebuilt in this step for drift either
+            np.testing.assert_array_equal(model._nbr_ptr, ptr_before)
+        energy = model.potential_energy()
+        fx, fy = model.pair_force_vectors
+        listed = BlockModel.from_state(model.state())
+        listed.set_positions(model.x, model.y)  # rebuilds the list: the pair is listed now
+        np.testing.assert_allclose(listed.pair_force_vectors[0], fx, rtol=1e-12, atol=1e-13)
+        np.testing.assert_allclose(listed.pair_force_vectors[1], fy, rtol=1e-12, atol=1e-13)
+        assert listed.potential_energy() == pytest.approx(energy, rel=1e-12, abs=1e-13)
+        checked += 1
+    assert checked >= 3

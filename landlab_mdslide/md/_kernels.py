@@ -9,12 +9,15 @@ Verlet with stick/slip, in three passes over the blocks (:func:`advance`):
 2. **neighbours** (:func:`build_neighbours`): the Verlet list is rebuilt *after* the drift
    whenever some block may have moved half the skin, relative to a common shift, since the
    last build, so a block may move any distance in a step, and a slab that slides as one
-   keeps its list;
+   keeps its list; a bond that breaks stays with the bond pass as a contact until the next
+   build, so breaking needs no rebuild;
 3. **forces and stick/slip** (:func:`_forces_and_update`): each block gathers its own pair
    forces (its bonds, then its contacts, in a fixed order), then the threshold test of paper
    eq. "condition" and the second half kick.
 
-Each pass writes only its own block's entries, so the passes run in parallel (``prange``)
+The loops are compiled ``noalias`` (:mod:`._noalias`), so those that read through index
+arrays vectorise (the bond pass: gathers). Each pass writes only its own block's entries, so
+the passes run in parallel (``prange``)
 with the same bits for any thread count: :func:`advance_parallel` is :func:`advance` compiled
 with ``parallel=True``, and the serial one is used for small models.
 
@@ -41,7 +44,8 @@ Layout of the bookkeeping arrays (int64 unless noted):
               wet, carried with it; negative: the zone's ``mu_d, mu_dlow``)
 bonds         ``bond_i < bond_j`` (int32, sorted by ``(i, j)``), ``rest_kind`` (uint16 or
               int32: the bond's rest length is ``rest_table[rest_kind]``), ``bond_alive``
-              (uint8: 1 intact, 0 broken), ``out_ptr`` (int32, n + 1: block ``i``'s bonds to
+              (uint8: 1 intact; 2 broken since the neighbour list was built, a contact of
+              the bond pass; 0 broken before, a contact of the list), ``out_ptr`` (int32, n + 1: block ``i``'s bonds to
               higher blocks are ``out_ptr[i]:out_ptr[i + 1]``), ``in_ptr``, ``in_id`` (int32:
               the ids of its bonds to lower blocks are ``in_id[in_ptr[i]:in_ptr[i + 1]]``),
               ``rest_table`` (float64: the distinct rest lengths)
@@ -79,6 +83,9 @@ from .parameters import CUTOFF_TOLERANCE
 from .surface import LAYERS
 
 OK, TOO_CLOSE, NOT_FINITE, AT_EDGE, TOO_SPREAD = 0, 2, 3, 5, 6
+#: ``bond_alive`` flags: broken (a contact of the neighbour list's, when in range), intact, and
+#: broken since the list was built (a contact of the bond pass's until the next build)
+BOND_BROKEN, BOND_INTACT, BOND_UNLISTED = 0, 1, 2
 
 # fparams slots
 (
@@ -389,14 +396,16 @@ def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y):
-    """Force of bonds ``lo:hi`` on their lower block into ``fb_x, fb_y`` (0: a broken bond).
+    """Force of bonds ``lo:hi`` on their lower block into ``fb_x, fb_y``.
 
     Intact bonds use their own rest length (the initial distance of the pair, so the initial
     state is force-free) and break when stretched past ``rest * cutoff / spacing`` (bond rule
     ``rest``) or past ``cutoff`` (rule ``cutoff``, the paper's single interaction range for
     every pair) or, when ``break_force`` is finite, when their tension exceeds it (see
-    ``Parameters.bond_rule``; the cutoff is inclusive either way); in the step it breaks, a
-    bond is an ordinary contact (:func:`pair_forces_range`). A pair's stiffness and break
+    ``Parameters.bond_rule``; the cutoff is inclusive either way). From the step it breaks
+    a bond is an ordinary contact, with the contact law of :func:`pair_forces_range`: here
+    (flag ``BOND_UNLISTED``) until the neighbour list is next built, then the list's (flag
+    ``BOND_BROKEN``, force 0 here), so a break needs no rebuild of the list. A pair's stiffness and break
     force are scaled by the smaller ``kscale`` of its two blocks (1 in paper mode; the soil
     thickness in the grid component, so a thin block's bonds are as soft as it is light);
     with ``contact_damping`` each intact bond adds :func:`_dashpot`. Each bond is computed
@@ -428,6 +437,7 @@ def _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b
     spacing, k, _, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
         _pair_terms(fparams)
     )
+    r2_contact = r_contact * r_contact
     broken = 0
     close = hi
     # no branch leaves the loop, and broken bonds are computed and discarded, so that it
@@ -437,21 +447,33 @@ def _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b
         i, j = np.uint32(bond_i[m]), np.uint32(bond_j[m])
         dx = x[i] - x[j]
         dy = y[i] - y[j]
-        r = math.sqrt(dx * dx + dy * dy)
+        r2 = dx * dx + dy * dy
+        r = math.sqrt(r2)
         close = min(close, np.int64(m) if r < r_min else hi)
         inv_r = 1.0 / r
         rest = rest_table[rest_kind[m]]
         scale = min(kscale[i], kscale[j])
         f = pair_force_per_length(inv_r, rest, k * scale, b)
         r_break = r_cut if cutoff_rule else rest * stretch_max
-        alive = bond_alive[m] != 0
-        breaks = alive and (r > r_break or -f * r > break_force * scale)
-        if breaks:
-            f = pair_force_per_length(inv_r, spacing, k * scale, b) if r <= r_contact else 0.0
-        elif damped:
-            f += _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta)
-        f = f if alive else 0.0
-        bond_alive[m] = 0 if breaks else bond_alive[m]
+        flag = bond_alive[m]
+        intact = flag == BOND_INTACT
+        breaks = intact and (r > r_break or -f * r > break_force * scale)
+        dash = _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta) if damped else 0.0
+        # a broken pair the contact list does not hold yet is a contact here (the law of
+        # pair_forces_range's contacts, the same bits), so a break needs no list rebuild
+        f_contact = (
+            pair_force_per_length(inv_r, spacing, k * scale, b) if r2 <= r2_contact else 0.0
+        )
+        if damped and r < spacing:
+            f_contact += dash
+        if intact and not breaks:
+            if damped:
+                f += dash
+        elif breaks or flag == BOND_UNLISTED:
+            f = f_contact
+        else:
+            f = 0.0
+        bond_alive[m] = BOND_UNLISTED if breaks else flag
         broken += 1 if breaks else 0
         fb_x[m] = f * dx
         fb_y[m] = f * dy
@@ -605,12 +627,12 @@ def _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nb
                 if j > i:
                     for m in range(out_ptr[i], out_ptr[i + 1]):
                         if bond_j[m] == j:
-                            bonded = bond_alive[m] != 0
+                            bonded = bond_alive[m] == BOND_INTACT
                             break
                 else:
                     for s in range(in_ptr[i], in_ptr[i + 1]):
                         if bond_i[in_id[s]] == j:
-                            bonded = bond_alive[in_id[s]] != 0
+                            bonded = bond_alive[in_id[s]] == BOND_INTACT
                             break
                 if bonded:
                     continue
@@ -648,6 +670,10 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
     if count > nbr_j.size:
         nbr_j = np.empty(int(1.5 * count) + 16, dtype=np.int32)
     _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, True)
+    bond_alive = bonds[3]
+    for m in range(bond_alive.size):  # the list now holds the pairs broken since the last
+        if bond_alive[m] == BOND_UNLISTED:
+            bond_alive[m] = BOND_BROKEN
     return nbr_j, count, True
 
 
@@ -666,14 +692,12 @@ def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
         r_cut = spacing
     energy = 0.0
     for m in range(bond_i.size):
-        if bond_alive[m]:
-            i, j = bond_i[m], bond_j[m]
-            energy += pair_energy(
-                _norm(x[i] - x[j], y[i] - y[j]),
-                rest_table[rest_kind[m]],
-                k * min(kscale[i], kscale[j]),
-                b,
-            )
+        i, j = bond_i[m], bond_j[m]
+        r = _norm(x[i] - x[j], y[i] - y[j])
+        if bond_alive[m] == BOND_INTACT:
+            energy += pair_energy(r, rest_table[rest_kind[m]], k * min(kscale[i], kscale[j]), b)
+        elif bond_alive[m] == BOND_UNLISTED and r <= r_cut:  # a contact not in the list yet
+            energy += pair_energy(r, spacing, k * min(kscale[i], kscale[j]), b)
     for i in range(x.size):
         for s in range(nbr_ptr[i], nbr_ptr[i + 1]):
             j = nbr_j[s]
@@ -1147,9 +1171,7 @@ def advance(
             step, clock, drifted or rebuilt, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j,
             fparams, walls, fb_x, fb_y,
         )  # fmt: skip
-        if broken > 0:
-            counters[3] += broken
-            nlist[1] = 1
+        counters[3] += broken  # broken bonds are contacts of the bond pass: no rebuild
         if close < n:
             info[0], info[1], info[2] = TOO_CLOSE, step, close
             info[3] = _close_partner(close, x, y, bonds, nbr_ptr, nbr_j, fparams)

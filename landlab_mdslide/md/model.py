@@ -310,7 +310,7 @@ class BlockModel:
         [1.0, 1.0, 1.414, 1.414, 1.0, 1.0]
         """
         b = self._bonds
-        return b[0].copy(), b[1].copy(), b[7][b[2]], b[3].copy()
+        return b[0].copy(), b[1].copy(), b[7][b[2]], (b[3] == K.BOND_INTACT).astype(np.uint8)
 
     @property
     def n_broken(self) -> int:
@@ -448,7 +448,8 @@ class BlockModel:
             name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name).copy())
             for name in self._STATE_ARRAYS
         }
-        for name, values in zip(_BOND_NAMES, self.bonds(), strict=True):  # the rest follows
+        bond_arrays = (*self.bonds()[:3], self._bonds[3].copy())  # the flags with their state
+        for name, values in zip(_BOND_NAMES, bond_arrays, strict=True):  # the rest follows
             data[name] = ("bond", values)
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
         attrs = {
@@ -547,9 +548,13 @@ class BlockModel:
             fail("moving flags other than 0 and 1")
         if self._counters[0] != int(self.moving_flags.sum()) or self._clock[0] < 0:
             fail("its counters do not match its blocks")
-        bi, bj, rest, alive = self.bonds()
+        bi, bj, rest, _ = self.bonds()
+        flags = (K.BOND_BROKEN, K.BOND_INTACT, K.BOND_UNLISTED)
         if bi.size and not (
-            (bi >= 0).all() and (bj < n).all() and (bi < bj).all() and np.isin(alive, (0, 1)).all()
+            (bi >= 0).all()
+            and (bj < n).all()
+            and (bi < bj).all()
+            and np.isin(self._bonds[3], flags).all()
         ):
             fail(f"bond ends outside the {n} blocks, or bad bond flags")
         if not (np.isfinite(rest) & (rest > 0)).all():
