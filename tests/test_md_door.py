@@ -34,6 +34,8 @@ def _set(name, index, value):
         (_set("bond_j", 3, -5), "bond ends outside"),
         (_set("x", 2, np.nan), "x holds non-finite"),
         (_set("blocks", (0, 1), -1.0), "mass must be valid"),
+        (_set("blocks", (5, 2), np.inf), "drag must be valid"),  # the kernels take it finite
+        (_set("bond_alive", 1, 3), "bad bond flags"),
         (_set("bond_rest", 0, 0.0), "rest lengths"),
         (_set("moving_flags", 0, 7), "moving flags"),
         (_set("nbr_ptr", 3, 10**6), "neighbour list"),

@@ -45,10 +45,11 @@ Layout of the bookkeeping arrays (int64 unless noted):
 bonds         ``bond_i < bond_j`` (int32, sorted by ``(i, j)``), ``rest_kind`` (uint16 or
               int32: the bond's rest length is ``rest_table[rest_kind]``), ``bond_alive``
               (uint8: 1 intact; 2 broken since the neighbour list was built, a contact of
-              the bond pass; 0 broken before, a contact of the list), ``out_ptr`` (int32, n + 1: block ``i``'s bonds to
-              higher blocks are ``out_ptr[i]:out_ptr[i + 1]``), ``in_ptr``, ``in_id`` (int32:
-              the ids of its bonds to lower blocks are ``in_id[in_ptr[i]:in_ptr[i + 1]]``),
-              ``rest_table`` (float64: the distinct rest lengths)
+              the bond pass; 0 broken before, a contact of the list), ``out_ptr`` (int32,
+              n + 1: block ``i``'s bonds to higher blocks are ``out_ptr[i]:out_ptr[i +
+              1]``), ``in_ptr``, ``in_id`` (int32: the ids of its bonds to lower blocks are
+              ``in_id[in_ptr[i]:in_ptr[i + 1]]``), ``rest_table`` (float64: the distinct
+              rest lengths)
 neighbours    ``nbr_ptr`` (int32, n + 1), ``nbr_j`` (int32): per block, the other blocks
               within the list range that are not intact bonds (both directions)
 ``surf``      float64, shape (nx, ny, 9): the zones' layers (:data:`~.surface.LAYERS`),
@@ -292,9 +293,10 @@ def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
     """
     ix, iy = _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
     m_star = blocks[MASS, i] + water
-    drag = blocks[DRAG, i]
-    fa_x = m_star * surf[ix, iy, G_X] + fx[i] - drag * 0.0
-    fa_y = m_star * surf[ix, iy, G_Y] + fy[i] - drag * 0.0
+    # F_a of _block_terms at rest: its viscous term, - drag * 0.0, subtracts +0.0 (drag is
+    # finite), which leaves every value as it is
+    fa_x = m_star * surf[ix, iy, G_X] + fx[i]
+    fa_y = m_star * surf[ix, iy, G_Y] + fy[i]
     mu_floor = friction_floor(surf[ix, iy, MU_S], surf[ix, iy, MU_SLOW])
     floor = m_star * surf[ix, iy, G_NORMAL] * mu_floor + surf[ix, iy, COHESION] * blocks[AREA, i]
     return fa_x * fa_x + fa_y * fa_y < floor * floor
@@ -405,13 +407,13 @@ def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, 
     ``Parameters.bond_rule``; the cutoff is inclusive either way). From the step it breaks
     a bond is an ordinary contact, with the contact law of :func:`pair_forces_range`: here
     (flag ``BOND_UNLISTED``) until the neighbour list is next built, then the list's (flag
-    ``BOND_BROKEN``, force 0 here), so a break needs no rebuild of the list. A pair's stiffness and break
-    force are scaled by the smaller ``kscale`` of its two blocks (1 in paper mode; the soil
-    thickness in the grid component, so a thin block's bonds are as soft as it is light);
-    with ``contact_damping`` each intact bond adds :func:`_dashpot`. Each bond is computed
-    once, by itself, so the pass runs in any order. Returns ``(broken, m)``: bonds broken,
-    and the first bond whose blocks are closer than ``min_distance`` (-1: none; the caller
-    stops the run there).
+    ``BOND_BROKEN``, force 0 here), so a break needs no rebuild of the list. A pair's
+    stiffness and break force are scaled by the smaller ``kscale`` of its two blocks (1 in
+    paper mode; the soil thickness in the grid component, so a thin block's bonds are as
+    soft as it is light); with ``contact_damping`` each intact bond adds :func:`_dashpot`.
+    Each bond is computed once, by itself, so the pass runs in any order. Returns ``(broken,
+    m)``: bonds broken, and the first bond whose blocks are closer than ``min_distance`` (-1:
+    none; the caller stops the run there).
     """
     b = fparams[EXPONENT]
     damped = fparams[CONTACT_DAMPING] > 0.0

@@ -537,7 +537,7 @@ class BlockModel:
         b = self._blocks
         rows = {"mass": b[K.MASS] > 0, "water": b[K.WATER_BASE] >= 0}
         rows.update({"water_rate": b[K.WATER_RATE] >= 0, "water_ref": b[K.WATER_REF] > 0})
-        rows.update({"area": b[K.AREA] >= 0, "drag": b[K.DRAG] >= 0})
+        rows.update({"area": b[K.AREA] >= 0, "drag": np.isfinite(b[K.DRAG]) & (b[K.DRAG] >= 0)})
         rows.update({"stiffness_scale": b[K.STIFFNESS_SCALE] > 0})
         rows.update({"turbulence": b[K.TURBULENCE] >= 0})
         for name, ok in rows.items():
