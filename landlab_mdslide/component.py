@@ -54,11 +54,13 @@ _MIN_ROUND_STEPS, _MAX_ROUND_STEPS = 20, 2000
 #: round: the progress bar then moves every few seconds whatever the size of the patches.
 _MAX_ROUND_BLOCK_STEPS = 2 * 10**7
 #: Computing time of one moving block's MD step, for the cost estimate of the bursts: about
-#: 100 ns sliding, on one thread (``benchmarks/bench_md.py``, ``docs/performance.md``: 67-102
-#: ns from 10^3 to 10^6 blocks on a 2-core Xeon, 2026).
+#: 100 ns on one thread, the upper end of what a grid patch takes with its walls, contacts,
+#: dashpots and list rebuilds (75-125 ns in the Mt. St. Helens storm of
+#: ``benchmarks/bench_terrain.py``; 43-50 ns for the lattice of ``bench_md.py``, 2-core Xeon,
+#: 2026, ``docs/performance.md``).
 SECONDS_PER_BLOCK_STEP = 1e-7
-#: The same for a static block (10-14 ns with the quiescent skip off; the skip crosses a
-#: patch with no moving block at almost no cost).
+#: The same for a static block (8-11 ns with the quiescent skip off, the upper end kept; the
+#: skip crosses a patch with no moving block at almost no cost).
 SECONDS_PER_STATIC_BLOCK_STEP = 1.5e-8
 #: Computing seconds per model second of runout above which a step warns
 #: (:class:`BurstCostWarning`): the block model would run slower than the landslide.
