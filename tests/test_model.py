@@ -279,3 +279,30 @@ def test_a_broken_bond_is_a_contact_at_once_without_a_list_rebuild(free_params):
         assert listed.potential_energy() == pytest.approx(energy, rel=1e-12, abs=1e-13)
         checked += 1
     assert checked >= 3
+
+
+@pytest.mark.parametrize("crowded", [False, True])
+def test_the_pair_list_is_the_same_whether_its_rows_spill_or_not(free_params, crowded):
+    # the list is built in one scan into rows of LIST_ROW entries per block, and by a second
+    # scan when a block has more: both give every pair within range once per block, in the
+    # scan order
+    from landlab_mdslide.md._kernels import LIST_ROW
+
+    rng = np.random.default_rng(3)
+    side = 6.0 if crowded else 30.0
+    x, y = rng.uniform(0, side, 400), rng.uniform(0, side, 400)
+    keep = np.ones(x.size, bool)
+    for i in range(x.size):  # no two blocks closer than 0.3
+        if keep[i]:
+            keep[(np.hypot(x - x[i], y - y[i]) < 0.3) & (np.arange(x.size) > i)] = False
+    x, y = x[keep], y[keep]
+    model = BlockModel(x, y, np.ones(x.size), free_params, bond_range=0.01)  # no bonds
+    assert model.n_bonds == 0
+    counts = np.diff(model._nbr_ptr)
+    assert (counts.max() > LIST_ROW) == crowded
+    r_list = free_params.cutoff * (1 + CUTOFF_TOLERANCE) + SKIN_FRACTION * free_params.spacing
+    owner = np.repeat(np.arange(x.size), counts)
+    entries = list(zip(owner.tolist(), model._nbr_j[: counts.sum()].tolist(), strict=True))
+    found = {(min(i, j), max(i, j)) for i, j in entries}
+    assert len(entries) == 2 * len(found)
+    assert found == ref.pairs_within(x, y, r_list)

@@ -146,6 +146,9 @@ MAX_SPREAD = 1e9
 #: blocks (the per-block helpers are inlined there, where numba's parfor pass cannot take
 #: them), so a call's cost is spread over many blocks.
 CHUNK = 512
+#: Entries per block of the neighbour list's one-scan build (a block with more is listed by a
+#: second scan): 16 take 64 bytes per block for the build's duration.
+LIST_ROW = 16
 
 
 # ------------------------------------------------------------------ zones of the surface
@@ -601,10 +604,13 @@ def _column_starts(skeys, ncy):
 
 
 def _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, fill):
-    """One pass over the blocks: count (``fill`` False) or write (True) each one's list.
+    """One pass over the blocks: count each one's list, and write it when ``fill`` is set.
 
     Block ``order[a]`` scans the sorted blocks from ``starts[c, a]`` while their key is in
-    its 3 x 3 neighbourhood, column by column, so its list comes in a fixed order.
+    its 3 x 3 neighbourhood, column by column, so its list comes in a fixed order. ``nbr_j``
+    is the list itself (``fill`` 1: ``nbr_ptr`` holds the starts already) or a scratch of
+    :data:`LIST_ROW` entries per block (``fill`` 2: ``nbr_j[i * LIST_ROW:]``, the first
+    ``LIST_ROW`` entries of block ``i``, while the counts go to ``nbr_ptr[i + 1]``).
     """
     n = x.size
     r2max = r_max * r_max
@@ -614,7 +620,7 @@ def _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nb
         i = order[a]
         xi, yi = x[i], y[i]
         count = 0
-        start = nbr_ptr[i]
+        start = nbr_ptr[i] if fill == 1 else i * LIST_ROW
         for c in range(3):
             last = skeys[a] + (c - 1) * ncy + 1
             b = starts[c, a]
@@ -638,10 +644,10 @@ def _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nb
                             break
                 if bonded:
                     continue
-                if fill:
+                if fill == 1 or (fill == 2 and count < LIST_ROW):
                     nbr_j[start + count] = j
                 count += 1
-        if not fill:
+        if fill != 1:
             nbr_ptr[i + 1] = count
 
 
@@ -665,13 +671,22 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
     order = np.argsort(keys, kind="mergesort")
     skeys = keys[order]
     starts = _column_starts(skeys, ncy)
-    _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, False)
+    # one scan into rows of LIST_ROW entries, packed after; a second scan only if a row spills
+    rows = np.empty(n * LIST_ROW, dtype=np.int32)
+    _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, rows, 2)
+    spilled = False
     for i in range(n):
+        spilled = spilled or nbr_ptr[i + 1] > LIST_ROW
         nbr_ptr[i + 1] += nbr_ptr[i]
     count = nbr_ptr[n]
     if count > nbr_j.size:
         nbr_j = np.empty(int(1.5 * count) + 16, dtype=np.int32)
-    _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, True)
+    if spilled:
+        _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nbr_j, 1)
+    else:
+        for i in range(n):
+            for s in range(nbr_ptr[i + 1] - nbr_ptr[i]):
+                nbr_j[nbr_ptr[i] + s] = rows[i * LIST_ROW + s]
     bond_alive = bonds[3]
     for m in range(bond_alive.size):  # the list now holds the pairs broken since the last
         if bond_alive[m] == BOND_UNLISTED:
