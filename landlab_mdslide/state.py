@@ -84,7 +84,10 @@ _CHECKED_VALUES = ("status_at_node", "patch_origin", "patch_gone_origin")
 
 #: Root attribute marking a state file; its value is the layout version.
 FORMAT_ATTR = "landlab_mdslide_state"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+#: Layout versions this version reads: 2 may hold bond flag 2 (broken since the neighbour
+#: list was built), which version 1 did not have.
+READABLE_VERSIONS = (1, 2)
 #: Root attribute holding the hex SHA-256 of the content (:func:`content_digest_of`).
 CHECKSUM_ATTR = "landlab_mdslide_sha256"
 
@@ -360,10 +363,11 @@ def _verify(path, nc):
             f"stored one ({str(stored)[:16]}...)"
         )
     version = content["/"]["attrs"][FORMAT_ATTR]
-    if np.ndim(version) or int(version) != FORMAT_VERSION:
+    if np.ndim(version) or int(version) not in READABLE_VERSIONS:
         raise _not_readable(
             path,
-            f"layout version {version!r}; this landlab_mdslide reads version {FORMAT_VERSION}",
+            f"layout version {version!r}; this landlab_mdslide reads versions "
+            f"{', '.join(map(str, READABLE_VERSIONS))}",
         )
     _check_layout(path, content)
     return computed

@@ -306,3 +306,44 @@ def test_the_pair_list_is_the_same_whether_its_rows_spill_or_not(free_params, cr
     found = {(min(i, j), max(i, j)) for i, j in entries}
     assert len(entries) == 2 * len(found)
     assert found == ref.pairs_within(x, y, r_list)
+
+
+@pytest.mark.parametrize("r", [0.55, 0.8, 0.999, 1.2, 1.414, 1.6])
+@pytest.mark.parametrize("damping", [0.0, 0.5])
+def test_a_pending_broken_pair_gets_the_listed_contact_force_bit_for_bit(free_params, r, damping):
+    # a broken bond the list does not hold yet (flag 2) is a contact of the bond pass: the
+    # same force, to the bit, as the list's contact of the same pair (flag 0, listed), with
+    # the dashpot while pressed, unequal masses and stiffness scales
+    from landlab_mdslide.md import _kernels as K
+
+    angle = 0.3
+    model = BlockModel(
+        [0.0, r * np.cos(angle)],
+        [0.0, r * np.sin(angle)],
+        [1.0, 2.5],
+        free_params,
+        vx=[-0.5, 0.4],
+        vy=[0.1, -0.2],
+        stiffness_scale=[1.0, 0.6],
+        contact_damping=damping,
+        bond_range=2.0,  # a bond even beyond the contact range
+    )
+    assert model.n_bonds == 1
+    forces = []
+    for flag, nbr_ptr, nbr_j in (
+        (K.BOND_UNLISTED, np.zeros(3, np.int32), np.zeros(2, np.int32)),
+        (K.BOND_BROKEN, np.array([0, 1, 2], np.int32), np.array([1, 0], np.int32)),
+    ):
+        bonds = list(model._bonds)
+        bonds[3] = np.full(1, flag, np.uint8)
+        fx, fy = np.zeros(2), np.zeros(2)
+        broken = K.pair_forces(
+            model.x, model.y, model.vx, model.vy, fx, fy, model._blocks, tuple(bonds),
+            nbr_ptr, nbr_j, model._fparams, np.zeros(4, np.int64),
+        )  # fmt: skip
+        assert broken == 0
+        forces.append((fx, fy))
+    (fx_pending, fy_pending), (fx_listed, fy_listed) = forces
+    np.testing.assert_array_equal(fx_pending, fx_listed)
+    np.testing.assert_array_equal(fy_pending, fy_listed)
+    assert (fx_pending != 0.0).any() == (r <= free_params.cutoff * (1 + CUTOFF_TOLERANCE))

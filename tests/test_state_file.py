@@ -318,3 +318,19 @@ def test_files_that_are_no_state_files(tmp_path, saved):
         assert str(path) in str(err.value)
     with pytest.raises(FileNotFoundError, match="missing.nc"):
         MDShallowLandslider.load(tmp_path / "missing.nc")
+
+
+@pytest.mark.parametrize(("version", "loads"), [(1, True), (2, True), (7, False)])
+def test_files_of_the_previous_layout_version_still_load(saved, tmp_path, version, loads):
+    # version 2 may hold bond flag 2 (broken since the list was built); 1 files have none
+    path = tmp_path / "versioned.nc"
+    path.write_bytes(saved[1])
+    with netCDF4.Dataset(path, "a") as nc:
+        nc.setncattr(st.FORMAT_ATTR, np.int32(version))
+    with netCDF4.Dataset(path, "a") as nc:  # re-sealed, as that version wrote it
+        nc.setncattr(st.CHECKSUM_ATTR, st.content_digest_of(path))
+    if loads:
+        MDShallowLandslider.load(path)
+    else:
+        with pytest.raises(ValueError, match="reads versions 1, 2"):
+            MDShallowLandslider.load(path)

@@ -400,7 +400,7 @@ def _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta):
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y):
+def bond_forces_range(lo, hi, x, y, vx, vy, blocks, bonds, fparams, fb_x, fb_y):
     """Force of bonds ``lo:hi`` on their lower block into ``fb_x, fb_y``.
 
     Intact bonds use their own rest length (the initial distance of the pair, so the initial
@@ -418,6 +418,7 @@ def bond_forces_range(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, 
     m)``: bonds broken, and the first bond whose blocks are closer than ``min_distance`` (-1:
     none; the caller stops the run there).
     """
+    kscale, mass = blocks[STIFFNESS_SCALE], blocks[MASS]  # views made here: see _noalias
     b = fparams[EXPONENT]
     damped = fparams[CONTACT_DAMPING] > 0.0
     # the 2-1 law, damped (the grid component) or not (the paper), gets loops of its own
@@ -487,7 +488,7 @@ def _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def pair_forces_range(
-    lo, hi, x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
+    lo, hi, x, y, vx, vy, fx, fy, blocks, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
 ):
     """Sum the pair forces on blocks ``lo:hi`` into ``fx, fy``: bonds, then contacts.
 
@@ -503,6 +504,7 @@ def pair_forces_range(
     ``min_distance`` to a block ``j`` (-1, -1: none; the pass stops there).
     """
     out_ptr, in_ptr, in_id = bonds[4], bonds[5], bonds[6]
+    kscale, mass = blocks[STIFFNESS_SCALE], blocks[MASS]
     spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
         _pair_terms(fparams)
     )
@@ -539,7 +541,7 @@ def pair_forces_range(
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def pair_forces(x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, info):
+def pair_forces(x, y, vx, vy, fx, fy, blocks, bonds, nbr_ptr, nbr_j, fparams, info):
     """Pair forces of all blocks into ``fx, fy`` (bonds, then gathered per block), one pass.
 
     Returns the number of bonds broken, or -1 when two blocks came closer than
@@ -547,14 +549,12 @@ def pair_forces(x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fpara
     """
     fb_x = np.empty(bonds[0].size)
     fb_y = np.empty(bonds[0].size)
-    broken, m = bond_forces_range(
-        0, fb_x.size, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y
-    )
+    broken, m = bond_forces_range(0, fb_x.size, x, y, vx, vy, blocks, bonds, fparams, fb_x, fb_y)
     if m >= 0:
         info[2], info[3] = bonds[0][m], bonds[1][m]
         return -1
     i, j = pair_forces_range(
-        0, x.size, x, y, vx, vy, fx, fy, kscale, mass, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
+        0, x.size, x, y, vx, vy, fx, fy, blocks, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
     )
     if i >= 0:
         info[2], info[3] = i, j
@@ -972,7 +972,6 @@ def _forces_and_update_chunk(
     h = 0.5 * fparams[DT]
     v_d = fparams[V_THRESHOLD]
     probe = 0.5 * fparams[SKIN]  # a wall this close takes the force pushing into it
-    kscale, mass = blocks[STIFFNESS_SCALE], blocks[MASS]
     started = 0
     stopped = 0
     close = n
@@ -988,8 +987,7 @@ def _forces_and_update_chunk(
             vhy,
             fx,
             fy,
-            kscale,
-            mass,
+            blocks,
             bonds,
             nbr_ptr,
             nbr_j,
@@ -1070,8 +1068,8 @@ def _forces_and_update(
     if recompute:
         for c in prange((n_bonds + CHUNK - 1) // CHUNK):
             count, m = bond_forces_range(
-                c * CHUNK, min(n_bonds, (c + 1) * CHUNK), x, y, vhx, vhy, blocks[STIFFNESS_SCALE],
-                blocks[MASS], bonds, fparams, fb_x, fb_y,
+                c * CHUNK, min(n_bonds, (c + 1) * CHUNK), x, y, vhx, vhy, blocks, bonds,
+                fparams, fb_x, fb_y,
             )  # fmt: skip
             broken += count
             close_bond = min(close_bond, n_bonds if m < 0 else m)
@@ -1249,8 +1247,7 @@ def prime(clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, fparam
         vy,
         fx,
         fy,
-        blocks[STIFFNESS_SCALE],
-        blocks[MASS],
+        blocks,
         bonds,
         nbr_ptr,
         nbr_j,
@@ -1278,13 +1275,19 @@ def prime(clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, fparam
 # ------------------------------------------------------------------ serial and parallel builds
 
 
-def _compile(py_func, namespace, suffix, parallel):
-    """``py_func`` compiled under its own name, resolving globals in ``namespace``."""
+def _compile(py_func, namespace, suffix, parallel, noalias=True):
+    """``py_func`` compiled under its own name, resolving globals in ``namespace``.
+
+    ``noalias`` (:mod:`._noalias`) for the passes; not for the drivers, which return one of
+    their arguments (the neighbour list), against the flag's promise not to capture them.
+    """
     name = f"{py_func.__name__.lstrip('_')}_{suffix}"
     func = FunctionType(py_func.__code__, namespace, name, py_func.__defaults__)
     func.__qualname__ = name
     func.__doc__ = py_func.__doc__
-    options = {"cache": True, "error_model": "numpy", "pipeline_class": NoAliasCompiler}
+    options = {"cache": True, "error_model": "numpy"}
+    if noalias:
+        options["pipeline_class"] = NoAliasCompiler
     return njit(parallel=parallel, **options)(func)
 
 
@@ -1298,8 +1301,8 @@ def _build(suffix, parallel):
         namespace["prange"] = range
     for py_func in _PASSES:
         namespace[py_func.__name__] = _compile(py_func, namespace, suffix, parallel)
-    namespace["_build_neighbours"] = _compile(_build_neighbours, namespace, suffix, False)
-    return _compile(advance, namespace, suffix, False), namespace["_build_neighbours"]
+    namespace["_build_neighbours"] = _compile(_build_neighbours, namespace, suffix, False, False)
+    return _compile(advance, namespace, suffix, False, False), namespace["_build_neighbours"]
 
 
 advance_serial, build_neighbours = _build("serial", False)

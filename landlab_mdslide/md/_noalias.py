@@ -9,7 +9,14 @@ the bodies of parallel loops it has proved free of aliasing.
 
 The promise is the caller's: no two arrays passed to a function compiled with it may
 overlap where either is written. :class:`~landlab_mdslide.md.model.BlockModel` holds its
-arrays as separate copies and checks it before each run (:func:`disjoint`).
+arrays as separate copies and checks it before each run (:func:`disjoint`). Numba marks every
+pointer argument, so two more rules hold in the kernels: a function compiled with it returns
+none of its arguments (the drivers that return the neighbour list are compiled without it),
+and it takes no two views of one array (they share the reference count that numba updates:
+the per-block rows are taken inside, from ``blocks``).
+
+Numba's cache does not know the pipeline: after editing this module, clear the kernels'
+cache (``landlab_mdslide/md/__pycache__/*.nb*``) or touch ``_kernels.py``.
 """
 
 from __future__ import annotations

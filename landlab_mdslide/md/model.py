@@ -948,9 +948,11 @@ class BlockModel:
         Every array is a copy of its own, so only arrays swapped in from outside can break
         this (``model.x = model.y``).
         """
-        arrays = [*self._state()[:9], *self._state()[11:], *self._bonds, *rows, self._blocks]
+        state = self._state()
+        arrays = [*state[:9], *state[11:], *self._bonds, *rows, self._blocks]
         arrays += [self._nbr_ptr, self._nbr_j, self._clock, self._nlist, self._drift]
         arrays += [self._counters, self._info, self._fparams]
+        arrays += [self.surface.zones, self.surface.geometry]
         if not disjoint(arrays):
             raise ValueError(
                 "the block arrays share memory (were x, y, vx or vy given the same array?): "
