@@ -199,18 +199,19 @@ def pass_times(n_blocks=10**4, warm_steps=300, repeat=20):
     state, n = model._state(), model.n_blocks
     fb = np.zeros(model.n_bonds), np.zeros(model.n_bonds)
     r_list = SLIDING.cutoff * (1 + 1e-9) + 0.3 * SLIDING.spacing
+    near = np.zeros((1, 1), np.uint8)  # no walls: unused
     calls = {
         "kick_and_drift": lambda: passes["_kick_drift"](
             model.moving_flags, *state[:7], state[9], state[10], model._fparams,
-            model.surface.zones, geom, False, 1.0,
+            model.surface.zones, geom, False, near, 1.0,
         ),
         "stick_slip": lambda: passes["_forces_and_update"](
             model.step + 1, model._clock, False, state, model._blocks, model.surface.zones,
-            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, *fb,
+            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, near, *fb,
         ),
         "forces_and_stick_slip": lambda: passes["_forces_and_update"](
             model.step + 1, model._clock, True, state, model._blocks, model.surface.zones,
-            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, *fb,
+            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, near, *fb,
         ),
         "neighbour_rebuild": lambda: passes["_build_neighbours"](
             model.x, model.y, r_list, model._bonds, model._nbr_ptr, model._nbr_j

@@ -347,3 +347,21 @@ def test_a_pending_broken_pair_gets_the_listed_contact_force_bit_for_bit(free_pa
     np.testing.assert_array_equal(fx_pending, fx_listed)
     np.testing.assert_array_equal(fy_pending, fy_listed)
     assert (fx_pending != 0.0).any() == (r <= free_params.cutoff * (1 + CUTOFF_TOLERANCE))
+
+
+def test_zones_near_a_wall_are_the_walls_and_their_eight_neighbours():
+    # blocks in a zone marked 0 skip their wall checks: every zone that a move shorter than
+    # the zone length can take a block into a wall from must be marked
+    from landlab_mdslide.md import _kernels as K
+
+    surf = np.zeros((6, 5, len(K.LAYERS)))
+    surf[0, 4, K.WALL] = 1.0  # a corner wall
+    surf[3, 2, K.WALL] = 1.0
+    surf[5, 0, K.WALL] = 2.0  # an outlet is no wall
+    geom = K._geom_tuple(np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
+    near = K._walls_near(surf, geom, 0.5)
+    expected = np.zeros((6, 5), np.uint8)
+    expected[0:2, 3:5] = 1
+    expected[2:5, 1:4] = 1
+    np.testing.assert_array_equal(near, expected)
+    assert (K._walls_near(surf, geom, 1.0) == 1).all()  # a reach of a zone: check everywhere

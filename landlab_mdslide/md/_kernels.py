@@ -364,6 +364,26 @@ def _drift_by_walls(x0, y0, vx, vy, dt, surf, geom, max_move):
     return px, py, vx, vy
 
 
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
+def _walls_near(surf, geom, reach):
+    """Per zone, 1 where a wall zone is among it and its 8 neighbours (uint8, ``nx, ny``).
+
+    From a zone marked 0 no move shorter than the zone length reaches a wall (each zone index
+    changes by one at most, clamped or not), so a block there skips its wall checks, with the
+    same result. ``reach`` is the longest move the caller checks that way: when it is not
+    shorter than the zone length every zone is marked 1 (always check).
+    """
+    nsx, nsy = surf.shape[0], surf.shape[1]
+    if reach >= _zone_length(geom):
+        return np.ones((nsx, nsy), np.uint8)
+    near = np.zeros((nsx, nsy), np.uint8)
+    for ix in range(nsx):
+        for iy in range(nsy):
+            if surf[ix, iy, WALL] == 1.0:
+                near[max(ix - 1, 0) : ix + 2, max(iy - 1, 0) : iy + 2] = 1
+    return near
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def _pair_terms(fparams):
     """Return the pair law's constants: spacing, k, b, cutoff, bond limits, contact range."""
@@ -864,8 +884,9 @@ def _edge_pass(moving, x, y, geom, nsx, nsy):
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _kick_drift_chunk(
-    lo, hi, moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move
-):
+    lo, hi, moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, near,
+    max_move,
+):  # fmt: skip
     """Half kick and drift of blocks ``lo:hi`` that move (static ones: ``v' = 0``).
 
     Returns the longest move squared, the box of the moves ``(min dx, max dx, min dy, max
@@ -876,6 +897,7 @@ def _kick_drift_chunk(
     dt = fparams[DT]
     h = 0.5 * dt
     v_d = fparams[V_THRESHOLD]
+    nsx, nsy = surf.shape[0], surf.shape[1]
     longest2 = 0.0
     dx_lo, dx_hi, dy_lo, dy_hi = math.inf, -math.inf, math.inf, -math.inf
     bad = n
@@ -885,7 +907,9 @@ def _kick_drift_chunk(
         if moving[i]:
             ux, uy = _kick(vx[i], vy[i], ax[i], ay[i], afr[i], h, v_d)
             x0, y0 = x[i], y[i]
-            if walls:
+            ix, iy = _zone(x0, y0, geom, nsx, nsy)
+            # one sub-move of _drift_by_walls with no wall in reach is the plain drift
+            if walls and (near[ix, iy] != 0 or _norm(dt * ux, dt * uy) > max_move):
                 nx_, ny_, ux, uy = _drift_by_walls(x0, y0, ux, uy, dt, surf, geom, max_move)
             else:
                 nx_ = x0 + dt * ux
@@ -912,7 +936,9 @@ def _kick_drift_chunk(
     return longest2, dx_lo, dx_hi, dy_lo, dy_hi, bad
 
 
-def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move):
+def _kick_drift(
+    moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, near, max_move
+):
     """Pass 1: half kick and drift of every moving block, in chunks (see :data:`CHUNK`).
 
     Returns a bound of how far any block moved relative to a common shift, and the lowest
@@ -927,7 +953,7 @@ def _kick_drift(moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom
     for c in prange((n + CHUNK - 1) // CHUNK):
         move2, cx_lo, cx_hi, cy_lo, cy_hi, first_bad = _kick_drift_chunk(
             c * CHUNK, min(n, (c + 1) * CHUNK), moving, x, y, vx, vy, ax, ay, afr, vhx, vhy,
-            fparams, surf, geom, walls, max_move,
+            fparams, surf, geom, walls, near, max_move,
         )  # fmt: skip
         longest2 = max(longest2, move2)
         dx_lo = min(dx_lo, cx_lo)
@@ -955,6 +981,7 @@ def _forces_and_update_chunk(
     nbr_j,
     fparams,
     walls,
+    near,
     fb_x,
     fb_y,
 ):
@@ -1016,7 +1043,7 @@ def _forces_and_update_chunk(
         m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
             i, w, decay, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
         )
-        if walls:
+        if walls and near[_zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])] != 0:
             if fa_x != 0.0 and _is_wall(x[i] + math.copysign(probe, fa_x), y[i], surf, geom):
                 fa_x = 0.0
             if fa_y != 0.0 and _is_wall(x[i], y[i] + math.copysign(probe, fa_y), surf, geom):
@@ -1051,7 +1078,7 @@ def _forces_and_update_chunk(
 
 def _forces_and_update(
     step, clock, recompute, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls,
-    fb_x, fb_y,
+    near, fb_x, fb_y,
 ):  # fmt: skip
     """Pass 3: pair forces and stick/slip of every block, in chunks (see :data:`CHUNK`).
 
@@ -1082,7 +1109,7 @@ def _forces_and_update(
     for c in prange((n + CHUNK - 1) // CHUNK):
         counts = _forces_and_update_chunk(
             c * CHUNK, min(n, (c + 1) * CHUNK), step, clock, recompute, state, blocks, surf,
-            geom, bonds, nbr_ptr, nbr_j, fparams, walls, fb_x, fb_y,
+            geom, bonds, nbr_ptr, nbr_j, fparams, walls, near, fb_x, fb_y,
         )  # fmt: skip
         started += counts[0]
         stopped += counts[1]
@@ -1119,6 +1146,8 @@ def advance(
     geom = _geom_tuple(geom)
     walls = surf[:, :, WALL].max() > 0.0  # walls (1) or outlets (2) somewhere
     max_move = 0.5 * _zone_length(geom)
+    # zones with no wall within a probe or a sub-move skip the wall checks
+    near = _walls_near(surf, geom, max(0.5 * fparams[SKIN], max_move))
     damped = fparams[CONTACT_DAMPING] > 0.0
     fb_x = np.empty(bonds[0].size)  # each bond's force on its lower block, this step
     fb_y = np.empty(bonds[0].size)
@@ -1155,8 +1184,9 @@ def advance(
                     info[0], info[1], info[2], info[3] = AT_EDGE, step, edge, -1
                     return AT_EDGE, nbr_j
             relative_move, bad = _kick_drift(
-                moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, max_move
-            )
+                moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, near,
+                max_move,
+            )  # fmt: skip
             if bad < n:
                 info[0], info[1], info[2], info[3] = NOT_FINITE, step + 1, bad, -1
                 return NOT_FINITE, nbr_j
@@ -1184,7 +1214,7 @@ def advance(
         clock[0] = step
         started, stopped, broken, close, bad = _forces_and_update(
             step, clock, drifted or rebuilt, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j,
-            fparams, walls, fb_x, fb_y,
+            fparams, walls, near, fb_x, fb_y,
         )  # fmt: skip
         counters[3] += broken  # broken bonds are contacts of the bond pass: no rebuild
         if close < n:
