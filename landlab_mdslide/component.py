@@ -55,8 +55,8 @@ _MIN_ROUND_STEPS, _MAX_ROUND_STEPS = 20, 2000
 _MAX_ROUND_BLOCK_STEPS = 2 * 10**7
 #: Computing time of one moving block's MD step, for the cost estimate of the bursts: about
 #: 100 ns on one thread, the upper end of what a grid patch takes with its walls, contacts,
-#: dashpots and list rebuilds (75-125 ns in the Mt. St. Helens storm of
-#: ``benchmarks/bench_terrain.py``; 43-50 ns for the lattice of ``bench_md.py``, 2-core Xeon,
+#: dashpots and list rebuilds (70-100 ns in the Mt. St. Helens storm of
+#: ``benchmarks/bench_terrain.py``; 42-49 ns for the lattice of ``bench_md.py``, 2-core Xeon,
 #: 2026, ``docs/performance.md``).
 SECONDS_PER_BLOCK_STEP = 1e-7
 #: The same for a static block (8-11 ns with the quiescent skip off, the upper end kept; the
