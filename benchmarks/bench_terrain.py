@@ -104,6 +104,7 @@ class Probe:
         self.rounds = 0
         self.burst_s = 0.0  # wall time inside the bursts (serial: the block model itself)
         self.routing_s = 0.0  # wall time in the soil water's flow routing
+        self.largest_sliding = None  # state of the largest patch seen with half its blocks moving
         self.exact = all(
             hasattr(slider, name)
             for name in ("_run_bursts", "_seed_groups", "_entrain", "_patches", "_routing_now")
@@ -121,6 +122,7 @@ class Probe:
 
         def counted_bursts(jobs, bar=None):
             self.max_blocks = max(self.max_blocks, slider.n_blocks)
+            self._keep_largest_sliding([patch.model for patch, *_ in jobs])
             before = [(patch.model.step, patch.model.n_blocks) for patch, *_ in jobs]
             start = time.perf_counter()
             run_bursts(jobs, bar)
@@ -153,6 +155,12 @@ class Probe:
         slider._seed_groups = counted(seed_groups)
         slider._entrain = counted(entrain)
 
+    def _keep_largest_sliding(self, models):
+        best = 0 if self.largest_sliding is None else self.largest_sliding.sizes["block"]
+        for model in models:
+            if model.n_blocks > best and 2 * model.moving_flags.sum() >= model.n_blocks:
+                self.largest_sliding, best = model.state(), model.n_blocks
+
     def run_one_step(self, dt):
         if self.exact:
             self.slider.run_one_step(dt)
@@ -177,6 +185,31 @@ class Probe:
             "burst_s": self.burst_s if self.exact else None,
             "routing_s": self.routing_s if self.exact else None,
         }
+
+
+def patch_steps(state, n_steps=400):
+    """Time ``n_steps`` block-model steps of a saved patch, and count its list rebuilds.
+
+    The patch of a real storm: walls, outlets, contacts, dashpots and breaking bonds, the
+    grid component's kernel load (``bench_md.py`` times the paper's lattice). Rebuilds are
+    counted on a second copy stepped one step at a time (the same bits): a step that ends
+    with the list's drift bound at 0 rebuilt it.
+    """
+    model = BlockModel.from_state(state)
+    start = time.perf_counter()
+    model.advance(n_steps)
+    seconds = time.perf_counter() - start
+    model = BlockModel.from_state(state)
+    rebuilds = 0
+    for _ in range(n_steps):
+        model.advance(1)
+        rebuilds += int(model._drift[0] == 0.0 and model.moving_flags.any())
+    return {
+        "patch_blocks": int(state.sizes["block"]),
+        "patch_steps": n_steps,
+        "patch_ns_per_block_step": 1e9 * seconds / n_steps / state.sizes["block"],
+        "patch_rebuilds": rebuilds,
+    }
 
 
 class QuietCounter:
@@ -211,7 +244,8 @@ def maxrss_mib():
 
 def run_case(build, steps, **component_kwargs):
     """Build the grid, make the component, run ``steps`` (a list of ``(dt, before)``, where
-    ``before(grid)`` sets the forcing); time, memory and probe figures plus the grid."""
+    ``before(grid)`` sets the forcing); time, memory and probe figures plus the grid, and
+    the state of the largest patch seen sliding (half its blocks moving; None: none)."""
     component_kwargs = {**SETTINGS["component"], **component_kwargs}
     with QuietCounter() as quiet:
         return _run_case(
@@ -258,7 +292,7 @@ def _run_case(build, steps, quiet, **component_kwargs):
         "warnings": sorted({str(w.message)[:160] for w in caught}),
         **probe.summary(),
     }
-    return grid, slider, z0, figures
+    return grid, slider, z0, figures, probe.largest_sliding
 
 
 def moved_m3(grid):
@@ -297,7 +331,7 @@ def case_sources(data):
         grid.add_field("mass__wasting_id", ids, at="node")
         return grid
 
-    grid, slider, z0, row = run_case(
+    grid, slider, z0, row, _ = run_case(
         build, [(10.0, lambda g: None)] * 60, release="sources", update_topography=True
     )
     z = grid.at_node["topographic__elevation"]
@@ -363,7 +397,9 @@ def case_storm(data):
         grid.add_zeros("rainfall__flux", at="node")
         return grid
 
-    grid, slider, _, row = run_case(build, _storm_steps(**HELENS_STORM), release="unstable")
+    grid, slider, _, row, sliding = run_case(
+        build, _storm_steps(**HELENS_STORM), release="unstable"
+    )
     row.update(
         case="storm",
         label=f"Mt. St. Helens, {HELENS_STORM['hours']} h of "
@@ -373,6 +409,7 @@ def case_storm(data):
         moved_m3=moved_m3(grid),
         soil_rule=HELENS_SOIL,
         storm=HELENS_STORM,
+        **(patch_steps(sliding) if sliding is not None else {}),
     )
     return row
 
@@ -404,7 +441,7 @@ def case_synthetic(shape, workers=2):
 
     build = _synthetic_build(shape)
     steps = _storm_steps(**SYNTHETIC_STORM)
-    grid, slider, _, serial = run_case(build, steps, release="unstable")
+    grid, slider, _, serial, _ = run_case(build, steps, release="unstable")
     fields = {
         name: grid.at_node[name].copy()
         for name in ("soil__depth", "landslide__failed", "landslide__displacement")
@@ -430,7 +467,7 @@ def case_synthetic(shape, workers=2):
         Client(cluster) as client,
     ):
         client.run(_warm_workers)  # kernels loaded before the clock starts
-        grid, slider, _, cluster_row = run_case(build, steps, release="unstable", client=client)
+        grid, slider, _, cluster_row, _ = run_case(build, steps, release="unstable", client=client)
         rss = client.run(_worker_maxrss)
     same = all(np.array_equal(fields[name], grid.at_node[name]) for name in fields)
     cluster_row.update(
@@ -533,6 +570,13 @@ def print_row(row):
             "and steeper (Saulnier et al. 1997)",
             flush=True,
         )
+        if "patch_blocks" in row:
+            print(
+                f"  largest patch seen sliding, {row['patch_blocks']:,} blocks: "
+                f"{row['patch_steps']} steps at {row['patch_ns_per_block_step']:.1f} ns per "
+                f"block-step, {row['patch_rebuilds']} list rebuilds",
+                flush=True,
+            )
     if row["case"] == "synthetic-cluster":
         print(
             f"  speed-up {row['speed_up']:.2f}x over serial; fields identical to the "

@@ -485,8 +485,10 @@ def _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b
         intact = flag == BOND_INTACT
         breaks = intact and (r > r_break or -f * r > break_force * scale)
         dash = _dashpot(i, j, dx, dy, r, vx, vy, kscale, mass, spacing, k, zeta) if damped else 0.0
-        # a broken pair the contact list does not hold yet is a contact here (the law of
-        # pair_forces_range's contacts, the same bits), so a break needs no list rebuild
+        # a broken pair the contact list does not hold yet is a contact here, with the law
+        # of pair_forces_range's contacts written out again (a shared helper made the
+        # contacts' loop 15 % slower; the two are held to the same bits by a test), so a
+        # break needs no list rebuild
         f_contact = (
             pair_force_per_length(inv_r, spacing, k * scale, b) if r2 <= r2_contact else 0.0
         )
@@ -907,9 +909,10 @@ def _kick_drift_chunk(
         if moving[i]:
             ux, uy = _kick(vx[i], vy[i], ax[i], ay[i], afr[i], h, v_d)
             x0, y0 = x[i], y[i]
-            ix, iy = _zone(x0, y0, geom, nsx, nsy)
             # one sub-move of _drift_by_walls with no wall in reach is the plain drift
-            if walls and (near[ix, iy] != 0 or _norm(dt * ux, dt * uy) > max_move):
+            if walls and (
+                near[_zone(x0, y0, geom, nsx, nsy)] != 0 or _norm(dt * ux, dt * uy) > max_move
+            ):
                 nx_, ny_, ux, uy = _drift_by_walls(x0, y0, ux, uy, dt, surf, geom, max_move)
             else:
                 nx_ = x0 + dt * ux
@@ -1039,7 +1042,7 @@ def _forces_and_update_chunk(
             continue
         w_ref = blocks[WATER_REF, i]
         if w != last_water or w_ref != last_ref:  # blocks in a row share their water: one
-            last_water, last_ref, decay = w, w_ref, wetting_decay(w, w_ref)  # exp for all
+            last_water, last_ref, decay = w, w_ref, _decay(i, w, blocks)  # exp for all
         m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
             i, w, decay, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
         )
