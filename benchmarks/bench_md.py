@@ -196,27 +196,27 @@ def pass_times(n_blocks=10**4, warm_steps=300, repeat=20):
     model.advance(warm_steps)
     passes = K.advance_serial.py_func.__globals__  # the serial build's passes
     geom = K._geom_tuple(model.surface.geometry)
-    state, n = model._state(), model.n_blocks
+    kin, led, n = model._kin, model._ledger, model.n_blocks
+    vh = model.vx.copy(), model.vy.copy()  # half-step velocities: scratch of the passes
     fb = np.zeros(model.n_bonds), np.zeros(model.n_bonds)
     r_list = SLIDING.cutoff * (1 + 1e-9) + 0.3 * SLIDING.spacing
     near = np.zeros((1, 1), np.uint8)  # no walls: unused
+    zones, bonds, fparams = model.surface.zones, model._bonds, model._fparams
+    forces = (model._blocks, zones, geom, bonds, led.nbr_ptr, led.nbr_j, fparams, False, near)
     calls = {
         "kick_and_drift": lambda: passes["_kick_drift"](
-            model.moving_flags, *state[:7], state[9], state[10], model._fparams,
-            model.surface.zones, geom, False, near, 1.0,
+            kin, *vh, fparams, zones, geom, False, near, 1.0
         ),
         "stick_slip": lambda: passes["_forces_and_update"](
-            model.step + 1, model._clock, False, state, model._blocks, model.surface.zones,
-            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, near, *fb,
+            model.step + 1, led.clock, False, kin, *vh, *forces, *fb
         ),
         "forces_and_stick_slip": lambda: passes["_forces_and_update"](
-            model.step + 1, model._clock, True, state, model._blocks, model.surface.zones,
-            geom, model._bonds, model._nbr_ptr, model._nbr_j, model._fparams, False, near, *fb,
+            model.step + 1, led.clock, True, kin, *vh, *forces, *fb
         ),
         "neighbour_rebuild": lambda: passes["_build_neighbours"](
-            model.x, model.y, r_list, model._bonds, model._nbr_ptr, model._nbr_j
+            model.x, model.y, r_list, bonds, led.nbr_ptr, led.nbr_j
         ),
-    }  # fmt: skip
+    }
     out = {"blocks": n, "moving": int(model.moving.sum())}
     for name, call in calls.items():
         call()

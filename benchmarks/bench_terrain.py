@@ -203,7 +203,7 @@ def patch_steps(state, n_steps=400):
     rebuilds = 0
     for _ in range(n_steps):
         model.advance(1)
-        rebuilds += int(model._drift[0] == 0.0 and model.moving_flags.any())
+        rebuilds += int(model._ledger.drift[0] == 0.0 and model.moving_flags.any())
     return {
         "patch_blocks": int(state.sizes["block"]),
         "patch_steps": n_steps,

@@ -6,7 +6,7 @@ import pytest
 from landlab_mdslide.md import BlockModel, pair_energy, pair_force, wet_friction
 from landlab_mdslide.md import _kernels as K
 from landlab_mdslide.md import _reference as ref
-from landlab_mdslide.md.model import _bond_arrays
+from landlab_mdslide.md.arrays import bond_tables
 
 
 @pytest.mark.parametrize("exponent", [1.0, 0.5, 2.0, 1.7])
@@ -64,7 +64,7 @@ def _random_blocks(rng, n=150):
 
 
 def _neighbours(x, y, r_max, capacity=20000):
-    no_bonds = _bond_arrays(np.empty(0), np.empty(0), np.empty(0), np.empty(0), x.size)
+    no_bonds = bond_tables(np.empty(0), np.empty(0), np.empty(0), np.empty(0), x.size)
     ptr = np.zeros(x.size + 1, np.int32)
     nbr_j, count, ok = K.build_neighbours(x, y, r_max, no_bonds, ptr, np.empty(capacity, np.int32))
     owner = np.repeat(np.arange(x.size), np.diff(ptr))

@@ -107,3 +107,22 @@ def test_disjoint_tells_overlapping_views_from_separate_arrays():
     assert disjoint([base[0], base[1], base[2], np.zeros(5)])
     assert not disjoint([base[0], base[0, 2:]])
     assert disjoint([base[0], np.zeros(0), np.zeros(0)])
+
+
+def test_a_state_missing_an_array_or_with_a_wrong_dtype_is_refused():
+    state = _state()
+    with pytest.raises(ValueError, match="no 'afr'"):
+        BlockModel.from_state(state.drop_vars("afr"))
+    wrong = state.copy(deep=True)
+    wrong["trigger_step"] = wrong["trigger_step"].astype(np.float64)
+    with pytest.raises(ValueError, match="trigger_step has dtype float64, not int64"):
+        BlockModel.from_state(wrong)
+
+
+@pytest.mark.parametrize("name", ["x", "y", "vx", "vy"])
+def test_a_position_or_velocity_of_the_wrong_length_is_refused_and_changes_nothing(name):
+    model = BlockModel.lattice(6, 4, PAPER, seed=1)
+    before = getattr(model, name).copy()
+    with pytest.raises(ValueError, match=rf"{name} must have shape \(24,\)"):
+        setattr(model, name, np.zeros(23))
+    np.testing.assert_array_equal(getattr(model, name), before)

@@ -120,7 +120,7 @@ def test_a_slab_sliding_as_one_keeps_its_pair_list(free_params):
     model = BlockModel.lattice(12, 5, free_params, vx=np.full(60, vx))
     model.advance(100)
     assert model.moving.all() and model.x.min() > 0.99
-    assert model._drift[0] < 1e-9
+    assert model._ledger.drift[0] < 1e-9
 
 
 def crossing_lattices(p, vx_second, n_steps, held=False):
@@ -194,12 +194,12 @@ def test_pair_list_grows_when_blocks_crowd(free_params):
             keep[(np.hypot(x - x[i], y - y[i]) < 0.25) & (np.arange(x.size) > i)] = False
     x, y = x[keep], y[keep]
     model = BlockModel(x, y, np.ones(x.size), free_params)
-    n_entries = int(model._nlist[0])
+    n_entries = int(model._ledger.nlist[0])
     assert n_entries > x.size + 16  # more than the list held at first: it had to grow
     bonded = set(zip(*(b.tolist() for b in model.bonds()[:2]), strict=True))
     r_list = free_params.cutoff * (1 + CUTOFF_TOLERANCE) + SKIN_FRACTION * free_params.spacing
-    owner = np.repeat(np.arange(x.size), np.diff(model._nbr_ptr))
-    entries = list(zip(owner.tolist(), model._nbr_j[:n_entries].tolist(), strict=True))
+    owner = np.repeat(np.arange(x.size), np.diff(model._ledger.nbr_ptr))
+    entries = list(zip(owner.tolist(), model._ledger.nbr_j[:n_entries].tolist(), strict=True))
     found = {(min(i, j), max(i, j)) for i, j in entries}
     assert len(entries) == 2 * len(found)  # each pair in both blocks' lists
     assert found == ref.pairs_within(x, y, r_list) - bonded
@@ -263,13 +263,13 @@ def test_a_broken_bond_is_a_contact_at_once_without_a_list_rebuild(free_params):
     )
     checked = 0
     for _ in range(400):
-        before, ptr_before = model.n_broken, model._nbr_ptr.copy()
+        before, ptr_before = model.n_broken, model._ledger.nbr_ptr.copy()
         model.advance(1)
         if model.n_broken == before:
             continue
-        assert model._nlist[1] == 0  # no rebuild pending for the break
-        if model._drift[0] > 0.0:  # the list was not rebuilt in this step for drift either
-            np.testing.assert_array_equal(model._nbr_ptr, ptr_before)
+        assert model._ledger.nlist[1] == 0  # no rebuild pending for the break
+        if model._ledger.drift[0] > 0.0:  # the list was not rebuilt in this step for drift either
+            np.testing.assert_array_equal(model._ledger.nbr_ptr, ptr_before)
         energy = model.potential_energy()
         fx, fy = model.pair_force_vectors
         listed = BlockModel.from_state(model.state())
@@ -298,11 +298,11 @@ def test_the_pair_list_is_the_same_whether_its_rows_spill_or_not(free_params, cr
     x, y = x[keep], y[keep]
     model = BlockModel(x, y, np.ones(x.size), free_params, bond_range=0.01)  # no bonds
     assert model.n_bonds == 0
-    counts = np.diff(model._nbr_ptr)
+    counts = np.diff(model._ledger.nbr_ptr)
     assert (counts.max() > LIST_ROW) == crowded
     r_list = free_params.cutoff * (1 + CUTOFF_TOLERANCE) + SKIN_FRACTION * free_params.spacing
     owner = np.repeat(np.arange(x.size), counts)
-    entries = list(zip(owner.tolist(), model._nbr_j[: counts.sum()].tolist(), strict=True))
+    entries = list(zip(owner.tolist(), model._ledger.nbr_j[: counts.sum()].tolist(), strict=True))
     found = {(min(i, j), max(i, j)) for i, j in entries}
     assert len(entries) == 2 * len(found)
     assert found == ref.pairs_within(x, y, r_list)
@@ -334,11 +334,10 @@ def test_a_pending_broken_pair_gets_the_listed_contact_force_bit_for_bit(free_pa
         (K.BOND_UNLISTED, np.zeros(3, np.int32), np.zeros(2, np.int32)),
         (K.BOND_BROKEN, np.array([0, 1, 2], np.int32), np.array([1, 0], np.int32)),
     ):
-        bonds = list(model._bonds)
-        bonds[3] = np.full(1, flag, np.uint8)
+        bonds = model._bonds._replace(alive=np.full(1, flag, np.uint8))
         fx, fy = np.zeros(2), np.zeros(2)
         broken = K.pair_forces(
-            model.x, model.y, model.vx, model.vy, fx, fy, model._blocks, tuple(bonds),
+            model.x, model.y, model.vx, model.vy, fx, fy, model._blocks, bonds,
             nbr_ptr, nbr_j, model._fparams, np.zeros(4, np.int64),
         )  # fmt: skip
         assert broken == 0

@@ -400,7 +400,7 @@ def test_merged_models_conserve_momentum_in_a_collision():
         patch.model.vx[:] = x1
         patch.model.vy[:] = y1
         patch.model.moving_flags[:] = 1
-        patch.model._counters[0] = patch.model.n_blocks
+        patch.model._ledger.counters[0] = patch.model.n_blocks
     pt.merge(left, right, terrain)
     pt.grow(left, terrain, (-1, 31, -1, 11))
     model = left.model

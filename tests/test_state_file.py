@@ -334,3 +334,24 @@ def test_files_of_the_previous_layout_version_still_load(saved, tmp_path, versio
     else:
         with pytest.raises(ValueError, match="reads versions 1, 2"):
             MDShallowLandslider.load(path)
+
+
+def test_every_kinematic_and_ledger_array_is_saved_and_follows_the_blocks():
+    # the named groups are the single declaration: a saved state holds each field, and
+    # removing or adding blocks keeps each per-block field at one value per block
+    from landlab_mdslide.md import PAPER, BlockModel
+    from landlab_mdslide.md.arrays import Kinematics, Ledger
+
+    model = BlockModel.lattice(6, 4, PAPER, seed=2)
+    model.run(200, record_every=200)
+    saved = set(model.state().data_vars)
+    assert set(Kinematics._fields) | set(Ledger._fields) <= saved
+    model.remove_blocks(np.arange(24) < 4)
+    model.add_blocks([30.0, 31.0], [0.0, 0.0], [1.0, 1.0], vx=[0.5, 0.0])
+    for name, values in model._kin._asdict().items():
+        assert values.shape == (22,), name
+    assert model.moving_flags[-2:].tolist() == [1, 0]
+    assert model._kin.x0[-2:].tolist() == [30.0, 31.0]
+    resumed = BlockModel.from_state(model.state())
+    a, b = model.run(50).x.values, resumed.run(50).x.values
+    np.testing.assert_array_equal(a, b)

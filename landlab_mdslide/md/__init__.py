@@ -2,8 +2,8 @@
 
 ``Parameters`` holds every quantity of the paper's model (its lattice, rain and rough surface
 included), ``BlockParameters`` only what the block model itself uses, ``BlockModel`` owns the
-blocks and runs the compiled kernels, ``Surface`` is the sliding surface, and :mod:`.forces`
-has the scalar laws.
+blocks and runs the compiled kernels (:mod:`._kernels`) on its arrays, grouped by name in
+:mod:`.arrays`, ``Surface`` is the sliding surface, and :mod:`.forces` has the scalar laws.
 """
 
 from .forces import pair_energy, pair_force, wet_friction

@@ -21,15 +21,10 @@ the passes run in parallel (``prange``)
 with the same bits for any thread count: :func:`advance_parallel` is :func:`advance` compiled
 with ``parallel=True``, and the serial one is used for small models.
 
-Layout of the bookkeeping arrays (int64 unless noted):
+The per-block motion, the bonds and the clock, counters and neighbour list come in named
+groups, :class:`~.arrays.Kinematics`, :class:`~.arrays.Bonds` and :class:`~.arrays.Ledger`
+(:mod:`.arrays` says what each array holds); the other arrays:
 
-``clock``     ``[step, water_step_base, run_start]``
-``counters``  ``[n_moving, n_started, n_stopped, n_broken]`` (started/stopped since last record)
-``nlist``     ``[n_entries, rebuild_requested]``
-``drift``     float64 ``[bound]``: the sum, over the steps since the list was built, of a
-              bound of the step's moves relative to a common shift (the smaller of the
-              longest move and half the diagonal of the box of all moves): no block moved
-              farther than that from the sum of the shifts since the build
 ``fparams``   float64 ``[dt, spacing, stiffness, exponent, cutoff, v_threshold, break_force,
               min_distance, skin, contact_attraction, contact_damping, bond_rule]``
               (``bond_rule``: the index of ``Parameters.bond_rule`` in
@@ -42,16 +37,6 @@ Layout of the bookkeeping arrays (int64 unless noted):
               length: a drag deceleration ``turbulence * |v|^2``; 0 is Coulomb friction),
               ``mu_dyn_dry, mu_dyn_wet`` (the block's own dynamic friction, dry and fully
               wet, carried with it; negative: the zone's ``mu_d, mu_dlow``)
-bonds         ``bond_i < bond_j`` (int32, sorted by ``(i, j)``), ``rest_kind`` (uint16 or
-              int32: the bond's rest length is ``rest_table[rest_kind]``), ``bond_alive``
-              (uint8: 1 intact; 2 broken since the neighbour list was built, a contact of
-              the bond pass; 0 broken before, a contact of the list), ``out_ptr`` (int32,
-              n + 1: block ``i``'s bonds to higher blocks are ``out_ptr[i]:out_ptr[i +
-              1]``), ``in_ptr``, ``in_id`` (int32: the ids of its bonds to lower blocks are
-              ``in_id[in_ptr[i]:in_ptr[i + 1]]``), ``rest_table`` (float64: the distinct
-              rest lengths)
-neighbours    ``nbr_ptr`` (int32, n + 1), ``nbr_j`` (int32): per block, the other blocks
-              within the list range that are not intact bonds (both directions)
 ``surf``      float64, shape (nx, ny, 9): the zones' layers (:data:`~.surface.LAYERS`),
               zone-major (:attr:`~.surface.Surface.zones`)
 ``geom``      float64 ``[mode, a0, ax, ay, b0, bx, by, off_x, off_y, bounded]``: the zone of a
@@ -457,9 +442,8 @@ def bond_forces_range(lo, hi, x, y, vx, vy, blocks, bonds, fparams, fb_x, fb_y):
 @njit(cache=True, inline="always", error_model="numpy")
 def _bond_loop(lo, hi, x, y, vx, vy, kscale, mass, bonds, fparams, fb_x, fb_y, b, damped):
     """Run the loop of :func:`bond_forces_range` for pair-law exponent ``b`` and ``damped``."""
-    bond_i, bond_j, rest_kind, bond_alive, rest_table = (
-        bonds[0], bonds[1], bonds[2], bonds[3], bonds[7]
-    )  # fmt: skip
+    bond_i, bond_j, rest_kind, bond_alive = bonds.i, bonds.j, bonds.rest_kind, bonds.alive
+    rest_table = bonds.rest_table
     spacing, k, _, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
         _pair_terms(fparams)
     )
@@ -525,7 +509,7 @@ def pair_forces_range(
     exactly opposite. Returns ``(i, j)``: the first block ``i`` closer than
     ``min_distance`` to a block ``j`` (-1, -1: none; the pass stops there).
     """
-    out_ptr, in_ptr, in_id = bonds[4], bonds[5], bonds[6]
+    out_ptr, in_ptr, in_id = bonds.out_ptr, bonds.in_ptr, bonds.in_id
     kscale, mass = blocks[STIFFNESS_SCALE], blocks[MASS]
     spacing, k, b, r_cut, stretch_max, cutoff_rule, break_force, r_min, r_contact, zeta = (
         _pair_terms(fparams)
@@ -569,11 +553,11 @@ def pair_forces(x, y, vx, vy, fx, fy, blocks, bonds, nbr_ptr, nbr_j, fparams, in
     Returns the number of bonds broken, or -1 when two blocks came closer than
     ``min_distance`` (``info[2:]`` names them).
     """
-    fb_x = np.empty(bonds[0].size)
-    fb_y = np.empty(bonds[0].size)
+    fb_x = np.empty(bonds.i.size)
+    fb_y = np.empty(bonds.i.size)
     broken, m = bond_forces_range(0, fb_x.size, x, y, vx, vy, blocks, bonds, fparams, fb_x, fb_y)
     if m >= 0:
-        info[2], info[3] = bonds[0][m], bonds[1][m]
+        info[2], info[3] = bonds.i[m], bonds.j[m]
         return -1
     i, j = pair_forces_range(
         0, x.size, x, y, vx, vy, fx, fy, blocks, bonds, nbr_ptr, nbr_j, fparams, fb_x, fb_y
@@ -636,8 +620,8 @@ def _neighbour_counts(x, y, r_max, ncy, order, skeys, starts, bonds, nbr_ptr, nb
     """
     n = x.size
     r2max = r_max * r_max
-    bond_i, bond_j, bond_alive = bonds[0], bonds[1], bonds[3]
-    out_ptr, in_ptr, in_id = bonds[4], bonds[5], bonds[6]
+    bond_i, bond_j, bond_alive = bonds.i, bonds.j, bonds.alive
+    out_ptr, in_ptr, in_id = bonds.out_ptr, bonds.in_ptr, bonds.in_id
     for a in prange(n):
         i = order[a]
         xi, yi = x[i], y[i]
@@ -709,7 +693,7 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
         for i in range(n):
             for s in range(nbr_ptr[i + 1] - nbr_ptr[i]):
                 nbr_j[nbr_ptr[i] + s] = rows[i * LIST_ROW + s]
-    bond_alive = bonds[3]
+    bond_alive = bonds.alive
     for m in range(bond_alive.size):  # the list now holds the pairs broken since the last
         if bond_alive[m] == BOND_UNLISTED:
             bond_alive[m] = BOND_BROKEN
@@ -722,9 +706,8 @@ def _build_neighbours(x, y, r_max, bonds, nbr_ptr, nbr_j):
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def potential_energy(x, y, kscale, bonds, nbr_ptr, nbr_j, fparams):
     """Total pair energy: intact bonds about their rest length, other pairs in contact."""
-    bond_i, bond_j, rest_kind, bond_alive, rest_table = (
-        bonds[0], bonds[1], bonds[2], bonds[3], bonds[7]
-    )  # fmt: skip
+    bond_i, bond_j, rest_kind, bond_alive = bonds.i, bonds.j, bonds.rest_kind, bonds.alive
+    rest_table = bonds.rest_table
     spacing, k, b = fparams[SPACING], fparams[STIFFNESS], fparams[EXPONENT]
     r_cut = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE)
     if fparams[CONTACT_ATTRACTION] == 0.0:
@@ -761,7 +744,13 @@ def block_loads(clock, x, y, vx, vy, fx, fy, blocks, surf, geom, out_force, out_
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def _write_record(row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, records):
+def _write_record(step, energy, kin, blocks, clock, counters, record_every, records):
+    """Write the record row of ``step`` (one every ``record_every`` steps since the run's start).
+
+    ``energy`` is the pair energy now (:func:`potential_energy`).
+    """
+    x, y, vx, vy, moving = kin.x, kin.y, kin.vx, kin.vy, kin.moving_flags
+    row = (step - clock[2]) // record_every - 1
     rec_x, rec_y, rec_vx, rec_vy, rec_moving, rec_scalar = records
     kinetic = 0.0
     mx = 0.0
@@ -885,16 +874,15 @@ def _edge_pass(moving, x, y, geom, nsx, nsy):
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def _kick_drift_chunk(
-    lo, hi, moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, near,
-    max_move,
-):  # fmt: skip
+def _kick_drift_chunk(lo, hi, kin, vhx, vhy, fparams, surf, geom, walls, near, max_move):
     """Half kick and drift of blocks ``lo:hi`` that move (static ones: ``v' = 0``).
 
     Returns the longest move squared, the box of the moves ``(min dx, max dx, min dy, max
     dy)``, static blocks' zero moves included, and the lowest block whose position is not
     finite (``n``: none).
     """
+    x, y, vx, vy, moving = kin.x, kin.y, kin.vx, kin.vy, kin.moving_flags
+    ax, ay, afr = kin.ax, kin.ay, kin.afr
     n = x.size
     dt = fparams[DT]
     h = 0.5 * dt
@@ -939,9 +927,7 @@ def _kick_drift_chunk(
     return longest2, dx_lo, dx_hi, dy_lo, dy_hi, bad
 
 
-def _kick_drift(
-    moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, near, max_move
-):
+def _kick_drift(kin, vhx, vhy, fparams, surf, geom, walls, near, max_move):
     """Pass 1: half kick and drift of every moving block, in chunks (see :data:`CHUNK`).
 
     Returns a bound of how far any block moved relative to a common shift, and the lowest
@@ -949,14 +935,14 @@ def _kick_drift(
     move (shift 0) and half the diagonal of the box of all moves (shift its centre): a slab
     that slides as one moves its blocks far but not apart, so its pair list stays valid.
     """
-    n = x.size
+    n = kin.x.size
     longest2 = 0.0
     dx_lo, dx_hi, dy_lo, dy_hi = math.inf, -math.inf, math.inf, -math.inf
     bad = n
     for c in prange((n + CHUNK - 1) // CHUNK):
         move2, cx_lo, cx_hi, cy_lo, cy_hi, first_bad = _kick_drift_chunk(
-            c * CHUNK, min(n, (c + 1) * CHUNK), moving, x, y, vx, vy, ax, ay, afr, vhx, vhy,
-            fparams, surf, geom, walls, near, max_move,
+            c * CHUNK, min(n, (c + 1) * CHUNK), kin, vhx, vhy, fparams, surf, geom, walls, near,
+            max_move,
         )  # fmt: skip
         longest2 = max(longest2, move2)
         dx_lo = min(dx_lo, cx_lo)
@@ -975,7 +961,9 @@ def _forces_and_update_chunk(
     step,
     clock,
     recompute,
-    state,
+    kin,
+    vhx,
+    vhy,
     blocks,
     surf,
     geom,
@@ -997,7 +985,8 @@ def _forces_and_update_chunk(
     lowest block closer than ``min_distance`` to another, and the lowest with a non-finite
     velocity (``n``: none).
     """
-    x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step = state
+    x, y, vx, vy, ax, ay, afr = kin.x, kin.y, kin.vx, kin.vy, kin.ax, kin.ay, kin.afr
+    fx, fy, moving, trigger_step = kin.fx, kin.fy, kin.moving_flags, kin.trigger_step
     n = x.size
     h = 0.5 * fparams[DT]
     v_d = fparams[V_THRESHOLD]
@@ -1080,8 +1069,8 @@ def _forces_and_update_chunk(
 
 
 def _forces_and_update(
-    step, clock, recompute, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls,
-    near, fb_x, fb_y,
+    step, clock, recompute, kin, vhx, vhy, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams,
+    walls, near, fb_x, fb_y,
 ):  # fmt: skip
     """Pass 3: pair forces and stick/slip of every block, in chunks (see :data:`CHUNK`).
 
@@ -1090,7 +1079,7 @@ def _forces_and_update(
     broken, close, bad)``: counts, and the lowest block closer than ``min_distance`` to
     another, and the lowest with a non-finite velocity (``n``: none).
     """
-    x, y, vhx, vhy = state[0], state[1], state[9], state[10]
+    x, y = kin.x, kin.y
     n = x.size
     n_bonds = fb_x.size
     broken = 0
@@ -1104,15 +1093,15 @@ def _forces_and_update(
             broken += count
             close_bond = min(close_bond, n_bonds if m < 0 else m)
     if close_bond < n_bonds:
-        return 0, 0, broken, bonds[0][close_bond], n
+        return 0, 0, broken, bonds.i[close_bond], n
     started = 0
     stopped = 0
     close = n
     bad = n
     for c in prange((n + CHUNK - 1) // CHUNK):
         counts = _forces_and_update_chunk(
-            c * CHUNK, min(n, (c + 1) * CHUNK), step, clock, recompute, state, blocks, surf,
-            geom, bonds, nbr_ptr, nbr_j, fparams, walls, near, fb_x, fb_y,
+            c * CHUNK, min(n, (c + 1) * CHUNK), step, clock, recompute, kin, vhx, vhy, blocks,
+            surf, geom, bonds, nbr_ptr, nbr_j, fparams, walls, near, fb_x, fb_y,
         )  # fmt: skip
         started += counts[0]
         stopped += counts[1]
@@ -1121,15 +1110,42 @@ def _forces_and_update(
     return started, stopped, broken, close, bad
 
 
+@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
+def _skip_quiet_steps(step_end, kin, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, clock,
+                      counters, record_every, records):  # fmt: skip
+    """Move the clock to the step before the next trigger, or to ``step_end`` (quiescent skip).
+
+    Only while every block is static (positions and forces frozen); the records the clock
+    passes get the unchanged state. Returns the step the clock is at.
+    """
+    step = clock[0]
+    trigger = next_trigger_step(step, step_end, clock, kin.x, kin.y, kin.fx, kin.fy, blocks, surf,
+                                geom)  # fmt: skip
+    target = min(trigger - 1, step_end)
+    if target <= step:
+        return step
+    first = step + 1 + (-(step + 1 - clock[2])) % record_every
+    if first <= target:  # frozen: the same energy in each row
+        energy = potential_energy(
+            kin.x, kin.y, blocks[STIFFNESS_SCALE], bonds, nbr_ptr, nbr_j, fparams
+        )
+        for s in range(first, target + 1, record_every):
+            _write_record(s, energy, kin, blocks, clock, counters, record_every, records)
+    clock[0] = target
+    return target
+
+
 def advance(
-    step_end, clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, drift, fparams,
-    counters, record_every, records, quiescent_skip, info,
+    step_end, kin, blocks, surf, geom, bonds, ledger, fparams, record_every, records,
+    quiescent_skip, info,
 ):  # fmt: skip
     """Advance the blocks from ``clock[0]`` to ``step_end`` (velocity Verlet, stick/slip).
 
-    ``state`` is ``(x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step)``;
-    ``records`` is ``(x, y, vx, vy, moving, scalars)``, one row per ``record_every`` steps.
-    One step, ``n -> n+1`` (see the module docstring for the passes):
+    ``kin`` is the :class:`~landlab_mdslide.md.arrays.Kinematics`, ``bonds`` the
+    :class:`~landlab_mdslide.md.arrays.Bonds`, ``ledger`` the
+    :class:`~landlab_mdslide.md.arrays.Ledger`; ``records`` is ``(x, y, vx, vy, moving,
+    scalars)``, one row per ``record_every`` steps. One step, ``n -> n+1`` (see the module
+    docstring for the passes):
 
     1. ``v' = v + dt/2 a`` and ``x += dt v'`` (:func:`_kick_drift`);
     2. the Verlet list, rebuilt when a block may have moved half the skin since it was built;
@@ -1137,14 +1153,17 @@ def advance(
        (:func:`_forces_and_update`); bonds past their limit break.
 
     While every block is static and ``quiescent_skip`` is set, the clock jumps to the step
-    before the next trigger (:func:`next_trigger_step`), filling the records it passes with the
-    unchanged state. Returns ``(status, nbr_j)``: ``nbr_j`` is a larger array when the list
-    grew. On an error ``info`` says where.
+    before the next trigger (:func:`_skip_quiet_steps`). Returns ``(status, nbr_j)``:
+    ``nbr_j`` is a larger array than ``ledger.nbr_j`` when the list grew (the caller keeps
+    it). On an error ``info`` says where.
     """
-    x, y, vx, vy, ax, ay, afr, fx, fy, vhx, vhy, moving, trigger_step = state
+    clock, counters, nlist, drift, nbr_ptr = (
+        ledger.clock, ledger.counters, ledger.nlist, ledger.drift, ledger.nbr_ptr
+    )  # fmt: skip
+    nbr_j = ledger.nbr_j  # replaced by a larger one when the list grows: read only this
     half_skin = 0.5 * fparams[SKIN]
     r_list = fparams[CUTOFF] * (1.0 + CUTOFF_TOLERANCE) + fparams[SKIN]
-    n = x.size
+    n = kin.x.size
     nsx, nsy = surf.shape[0], surf.shape[1]
     geom = _geom_tuple(geom)
     walls = surf[:, :, WALL].max() > 0.0  # walls (1) or outlets (2) somewhere
@@ -1152,44 +1171,32 @@ def advance(
     # zones with no wall within a probe or a sub-move skip the wall checks
     near = _walls_near(surf, geom, max(0.5 * fparams[SKIN], max_move))
     damped = fparams[CONTACT_DAMPING] > 0.0
-    fb_x = np.empty(bonds[0].size)  # each bond's force on its lower block, this step
-    fb_y = np.empty(bonds[0].size)
+    vhx = np.zeros(n)  # half-step velocities: the first kick makes them from v and a
+    vhy = np.zeros(n)
+    fb_x = np.empty(bonds.i.size)  # each bond's force on its lower block, this step
+    fb_y = np.empty(bonds.i.size)
     while clock[0] < step_end:
-        step = clock[0]
         # a pending list rebuild may change the frozen forces: take one plain step first
         if quiescent_skip and counters[0] == 0 and not nlist[1]:
-            target = min(
-                next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom) - 1,
-                step_end,
-            )
-            if target > step:
-                first = step + 1 + (-(step + 1 - clock[2])) % record_every
-                if first <= target:
-                    energy = potential_energy(
-                        x, y, blocks[STIFFNESS_SCALE], bonds, nbr_ptr, nbr_j, fparams
-                    )
-                    for s in range(first, target + 1, record_every):
-                        row = (s - clock[2]) // record_every - 1
-                        _write_record(
-                            row, s, clock, x, y, vx, vy, moving, blocks, counters, energy, records
-                        )
-                clock[0] = target
-                if target >= step_end:
-                    continue
-                step = target  # the next step is the trigger: take it without searching again
+            skipped_to = _skip_quiet_steps(
+                step_end, kin, blocks, surf, geom, bonds, nbr_ptr, nbr_j, fparams, clock,
+                counters, record_every, records,
+            )  # fmt: skip
+            if skipped_to >= step_end:
+                continue
+        step = clock[0]  # the next step is the trigger: taken without searching again
 
         # 1. kick and drift; nothing of this step is done when a block reaches the edge
         drifted = counters[0] > 0
         if drifted:
             if geom[G_BOUNDED] != 0.0:
-                edge = _edge_pass(moving, x, y, geom, nsx, nsy)
+                edge = _edge_pass(kin.moving_flags, kin.x, kin.y, geom, nsx, nsy)
                 if edge < n:
                     info[0], info[1], info[2], info[3] = AT_EDGE, step, edge, -1
                     return AT_EDGE, nbr_j
             relative_move, bad = _kick_drift(
-                moving, x, y, vx, vy, ax, ay, afr, vhx, vhy, fparams, surf, geom, walls, near,
-                max_move,
-            )  # fmt: skip
+                kin, vhx, vhy, fparams, surf, geom, walls, near, max_move
+            )
             if bad < n:
                 info[0], info[1], info[2], info[3] = NOT_FINITE, step + 1, bad, -1
                 return NOT_FINITE, nbr_j
@@ -1203,7 +1210,7 @@ def advance(
         # 2. the neighbour list, after the drift: any speed is fine
         rebuilt = bool(nlist[1]) or drift[0] > half_skin
         if rebuilt:
-            nbr_j, count, ok = _build_neighbours(x, y, r_list, bonds, nbr_ptr, nbr_j)
+            nbr_j, count, ok = _build_neighbours(kin.x, kin.y, r_list, bonds, nbr_ptr, nbr_j)
             if not ok:
                 info[0], info[1], info[2], info[3] = TOO_SPREAD, step + 1, -1, -1
                 return TOO_SPREAD, nbr_j
@@ -1216,13 +1223,13 @@ def advance(
         step += 1
         clock[0] = step
         started, stopped, broken, close, bad = _forces_and_update(
-            step, clock, drifted or rebuilt, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j,
-            fparams, walls, near, fb_x, fb_y,
+            step, clock, drifted or rebuilt, kin, vhx, vhy, blocks, surf, geom, bonds, nbr_ptr,
+            nbr_j, fparams, walls, near, fb_x, fb_y,
         )  # fmt: skip
         counters[3] += broken  # broken bonds are contacts of the bond pass: no rebuild
         if close < n:
             info[0], info[1], info[2] = TOO_CLOSE, step, close
-            info[3] = _close_partner(close, x, y, bonds, nbr_ptr, nbr_j, fparams)
+            info[3] = _close_partner(close, kin.x, kin.y, bonds, nbr_ptr, nbr_j, fparams)
             return TOO_CLOSE, nbr_j
         if bad < n:
             info[0], info[1], info[2], info[3] = NOT_FINITE, step, bad, -1
@@ -1235,12 +1242,9 @@ def advance(
 
         if (step - clock[2]) % record_every == 0:
             energy = potential_energy(
-                x, y, blocks[STIFFNESS_SCALE], bonds, nbr_ptr, nbr_j, fparams
+                kin.x, kin.y, blocks[STIFFNESS_SCALE], bonds, nbr_ptr, nbr_j, fparams
             )
-            row = (step - clock[2]) // record_every - 1
-            _write_record(
-                row, step, clock, x, y, vx, vy, moving, blocks, counters, energy, records
-            )
+            _write_record(step, energy, kin, blocks, clock, counters, record_every, records)
     info[0] = OK
     return OK, nbr_j
 
@@ -1248,9 +1252,8 @@ def advance(
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
 def _close_partner(i, x, y, bonds, nbr_ptr, nbr_j, fparams):
     """Return the block that came closer than ``min_distance`` to block ``i`` (-1: none)."""
-    bond_i, bond_j, bond_alive, out_ptr, in_ptr, in_id = (
-        bonds[0], bonds[1], bonds[3], bonds[4], bonds[5], bonds[6]
-    )  # fmt: skip
+    bond_i, bond_j, bond_alive = bonds.i, bonds.j, bonds.alive
+    out_ptr, in_ptr, in_id = bonds.out_ptr, bonds.in_ptr, bonds.in_id
     r_min = fparams[MIN_DISTANCE]
     for s in range(out_ptr[i], out_ptr[i + 1]):
         if bond_alive[s] and _norm(x[i] - x[bond_j[s]], y[i] - y[bond_j[s]]) < r_min:
@@ -1267,32 +1270,22 @@ def _close_partner(i, x, y, bonds, nbr_ptr, nbr_j, fparams):
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def prime(clock, state, blocks, surf, geom, bonds, nbr_ptr, nbr_j, nlist, fparams, counters, info):
+def prime(kin, blocks, surf, geom, bonds, ledger, fparams, info):
     """Compute the forces and accelerations of the current state (before the first step).
 
     Bonds stretched past their limit break here, and are counted.
     """
-    x, y, vx, vy, ax, ay, afr, fx, fy = state[:9]
+    x, y, vx, vy, ax, ay, afr = kin.x, kin.y, kin.vx, kin.vy, kin.ax, kin.ay, kin.afr
+    fx, fy, clock = kin.fx, kin.fy, ledger.clock
     broken = pair_forces(
-        x,
-        y,
-        vx,
-        vy,
-        fx,
-        fy,
-        blocks,
-        bonds,
-        nbr_ptr,
-        nbr_j,
-        fparams,
-        info,
+        x, y, vx, vy, fx, fy, blocks, bonds, ledger.nbr_ptr, ledger.nbr_j, fparams, info
     )
     if broken < 0:
         info[0], info[1] = TOO_CLOSE, clock[0]
         return TOO_CLOSE
     if broken > 0:
-        nlist[1] = 1
-        counters[3] += broken
+        ledger.nlist[1] = 1
+        ledger.counters[3] += broken
     geom = _geom_tuple(geom)
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)

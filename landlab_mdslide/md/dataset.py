@@ -51,10 +51,10 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
     m_star = (
         b[K.MASS]
         + b[K.WATER_BASE]
-        + np.outer(np.asarray(steps) - model._clock[1], b[K.WATER_RATE])
+        + np.outer(np.asarray(steps) - model._ledger.clock[1], b[K.WATER_RATE])
     )
     com_shift = (
-        np.sum(m_star * (records["x"] - model._x0), axis=1) / m_star.sum(axis=1)
+        np.sum(m_star * (records["x"] - model._kin.x0), axis=1) / m_star.sum(axis=1)
         if len(steps)
         else np.empty(0)
     )
@@ -81,8 +81,8 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
             "time",
             "model time of the first motion (NaN: never moved)",
         ),
-        "x0": var(("block",), model._x0, "length", "initial downslope position"),
-        "y0": var(("block",), model._y0, "length", "initial cross-slope position"),
+        "x0": var(("block",), model._kin.x0, "length", "initial downslope position"),
+        "y0": var(("block",), model._kin.y0, "length", "initial cross-slope position"),
         "kinetic_energy": var(
             ("time",), scal[:, K.KE], "energy", "total kinetic energy, sum of m* v^2 / 2"
         ),

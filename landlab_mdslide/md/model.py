@@ -12,6 +12,17 @@ from tqdm.auto import tqdm
 
 from . import _kernels as K
 from ._noalias import disjoint
+from .arrays import (
+    KINEMATICS_DTYPES,
+    Kinematics,
+    Ledger,
+    bond_tables,
+    join_blocks,
+    ledger_shapes,
+    new_kinematics,
+    new_ledger,
+    select_blocks,
+)
 from .dataset import PAPER_UNITS, build_dataset
 from .parameters import BOND_RULES, CUTOFF_TOLERANCE, BlockParameters, Parameters, warn_if_held
 from .surface import Surface
@@ -20,6 +31,15 @@ from .surface import Surface
 MIN_DISTANCE_FRACTION = 0.1
 #: Verlet-list skin as a fraction of the spacing.
 SKIN_FRACTION = 0.3
+
+
+def _kinematic(name, doc):
+    """Return a settable property for the model's array ``name`` (:class:`~.arrays.Kinematics`)."""
+    return property(
+        lambda self: getattr(self._kin, name),
+        lambda self, value: self._set_kinematics(name, value),
+        doc=doc,
+    )
 
 
 class BlockModel:
@@ -155,9 +175,12 @@ class BlockModel:
         self.params = params
         self.seed = int(seed)
         self.quiescent_skip = bool(quiescent_skip)
-        self.x, self.y = x, y
-        self.vx = _block_array("vx", 0.0 if vx is None else vx, n)
-        self.vy = _block_array("vy", 0.0 if vy is None else vy, n)
+        self._kin = new_kinematics(
+            x,
+            y,
+            _block_array("vx", 0.0 if vx is None else vx, n),
+            _block_array("vy", 0.0 if vy is None else vy, n),
+        )
         self._blocks = np.empty((K.N_BLOCK_PROPS, n))
         self._blocks[K.MASS] = _block_array("mass", mass, n, positive=True)
         self._blocks[K.WATER_BASE] = _block_array(
@@ -200,7 +223,6 @@ class BlockModel:
         elif not isinstance(surface, Surface):
             raise ValueError(f"surface must be a Surface, got {type(surface)!r}")
         self.surface = surface
-        self._x0, self._y0 = x.copy(), y.copy()
         self._fparams = np.zeros(K.N_FPARAMS)
         self._fparams[[K.DT, K.SPACING, K.STIFFNESS, K.EXPONENT, K.CUTOFF]] = (
             params.dt,
@@ -229,23 +251,14 @@ class BlockModel:
             float(contact_damping),
         )
         self._fparams[K.BOND_RULE] = BOND_RULES.index(params.bond_rule)
-        self._clock = np.zeros(3, dtype=np.int64)
-        self.moving_flags = (np.hypot(self.vx, self.vy) > 0).astype(np.uint8)
-        self._trigger_step = np.where(self.moving_flags, 0, -1).astype(np.int64)
-        self._counters = np.array([self.moving_flags.sum(), 0, 0, 0], dtype=np.int64)
+        self._ledger = new_ledger(n, int(self.moving_flags.sum()))
         self._make_bonds(params.cutoff if bond_range is None else float(bond_range))
         self.threads = _threads(threads)
-        self._nbr_ptr = np.zeros(n + 1, np.int32)
-        self._nbr_j = np.empty(n // 4 + 16, np.int32)  # grown when needed
-        self._nlist = np.zeros(2, dtype=np.int64)
-        self._drift = np.zeros(1)
         self._check_stability()
         self._rebuild_pairs()
-        self._ax, self._ay, self._afr = np.zeros(n), np.zeros(n), np.zeros(n)
-        self._fx, self._fy = np.zeros(n), np.zeros(n)
         self._info = np.zeros(4, dtype=np.int64)
         self._prime()
-        self._nlist[1] = 0  # list and forces are fresh: nothing pending
+        self._ledger.nlist[1] = 0  # list and forces are fresh: nothing pending
 
     @classmethod
     def lattice(cls, nx, ny, params, seed=0, quiescent_skip=True, **kwargs):
@@ -287,15 +300,32 @@ class BlockModel:
 
     # ------------------------------------------------------------------ state
 
+    # positions, velocities and moving flags: the model's own arrays (not copies)
+    x = _kinematic("x", "Downslope position of each block on the tangent plane (length).")
+    y = _kinematic("y", "Cross-slope position of each block on the tangent plane (length).")
+    vx = _kinematic("vx", "Downslope velocity of each block (length per time).")
+    vy = _kinematic("vy", "Cross-slope velocity of each block (length per time).")
+    moving_flags = property(
+        lambda self: self._kin.moving_flags,
+        doc="1 where a block is moving, 0 where it sticks (uint8; :attr:`moving` as bools).",
+    )
+
+    def _set_kinematics(self, name, value):
+        """Hand the model ``value`` as its array ``name`` (float64, one value per block)."""
+        arr = np.ascontiguousarray(value, dtype=np.float64)
+        if arr.shape != (self.n_blocks,):
+            raise ValueError(f"{name} must have shape ({self.n_blocks},), got {arr.shape}")
+        self._kin = self._kin._replace(**{name: arr})
+
     @property
     def n_blocks(self) -> int:
         """Number of blocks."""
-        return self.x.size
+        return self._kin.x.size
 
     @property
     def n_bonds(self) -> int:
         """Number of bonds made at construction."""
-        return self._bonds[0].size
+        return self._bonds.i.size
 
     def bonds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Return the bonds made so far as copies: ends ``i < j``, rest length, intact flag.
@@ -310,17 +340,18 @@ class BlockModel:
         [1.0, 1.0, 1.414, 1.414, 1.0, 1.0]
         """
         b = self._bonds
-        return b[0].copy(), b[1].copy(), b[7][b[2]], (b[3] == K.BOND_INTACT).astype(np.uint8)
+        intact = (b.alive == K.BOND_INTACT).astype(np.uint8)
+        return b.i.copy(), b.j.copy(), b.rest_table[b.rest_kind], intact
 
     @property
     def n_broken(self) -> int:
         """Bonds broken so far."""
-        return int(self._counters[3])
+        return int(self._ledger.counters[3])
 
     @property
     def step(self) -> int:
         """Steps done so far."""
-        return int(self._clock[0])
+        return int(self._ledger.clock[0])
 
     @property
     def time(self) -> float:
@@ -341,25 +372,25 @@ class BlockModel:
     def water(self) -> np.ndarray:
         """Absorbed water of each block now (mass)."""
         b = self._blocks
-        return b[K.WATER_BASE] + (self.step - self._clock[1]) * b[K.WATER_RATE]
+        return b[K.WATER_BASE] + (self.step - self._ledger.clock[1]) * b[K.WATER_RATE]
 
     def set_water_rate(self, water_rate) -> None:
         """Absorb ``water_rate`` (mass per step, per block or one value) from now on."""
         rate = _block_array("water_rate", water_rate, self.n_blocks, min_=0.0)
         self._blocks[K.WATER_BASE] = self.water
-        self._clock[1] = self._clock[0]
+        self._ledger.clock[1] = self._ledger.clock[0]
         self._blocks[K.WATER_RATE] = rate
 
     @property
     def trigger_time(self) -> np.ndarray:
         """Model time at which each block first moved; NaN if it never did."""
-        t = self._trigger_step * self.params.dt
-        return np.where(self._trigger_step >= 0, t, np.nan)
+        t = self._kin.trigger_step * self.params.dt
+        return np.where(self._kin.trigger_step >= 0, t, np.nan)
 
     @property
     def pair_force_vectors(self) -> tuple[np.ndarray, np.ndarray]:
         """Sum of pair forces on each block at the last step (copies)."""
-        return self._fx.copy(), self._fy.copy()
+        return self._kin.fx.copy(), self._kin.fy.copy()
 
     def potential_energy(self) -> float:
         """Total pair energy now (see :func:`landlab_mdslide.md.forces.pair_energy`)."""
@@ -369,8 +400,8 @@ class BlockModel:
                 self.y,
                 self._blocks[K.STIFFNESS_SCALE],
                 self._bonds,
-                self._nbr_ptr,
-                self._nbr_j,
+                self._ledger.nbr_ptr,
+                self._ledger.nbr_j,
                 self._fparams,
             )
         )
@@ -390,13 +421,13 @@ class BlockModel:
         """
         force, threshold = np.empty(self.n_blocks), np.empty(self.n_blocks)
         K.block_loads(
-            self._clock,
+            self._ledger.clock,
             self.x,
             self.y,
             self.vx,
             self.vy,
-            self._fx,
-            self._fy,
+            self._kin.fx,
+            self._kin.fy,
             self._blocks,
             self.surface.zones,
             self.surface.geometry,
@@ -406,30 +437,6 @@ class BlockModel:
         return force, threshold
 
     # ------------------------------------------------------------ save/load
-
-    _STATE_ARRAYS = (
-        "x",
-        "y",
-        "vx",
-        "vy",
-        "moving_flags",
-        "_x0",
-        "_y0",
-        "_blocks",
-        "_ax",
-        "_ay",
-        "_afr",
-        "_fx",
-        "_fy",
-        "_trigger_step",
-        "_clock",
-        "_counters",
-        "_fparams",
-        "_nlist",
-        "_drift",
-        "_nbr_ptr",
-        "_nbr_j",
-    )
 
     def state(self) -> xr.Dataset:
         """Return the whole model state as a Dataset; :meth:`from_state` continues it exactly.
@@ -444,11 +451,13 @@ class BlockModel:
         >>> bool((a.run(100).x == b.run(100).x).all())
         True
         """
-        data = {
-            name.lstrip("_"): (_dims(name, getattr(self, name)), getattr(self, name).copy())
-            for name in self._STATE_ARRAYS
-        }
-        bond_arrays = (*self.bonds()[:3], self._bonds[3].copy())  # the flags with their state
+        data = {name: (("block",), a.copy()) for name, a in self._kin._asdict().items()}
+        data.update(
+            {name: (_own_dim(name), a.copy()) for name, a in self._ledger._asdict().items()}
+        )
+        data["blocks"] = (("block_prop", "block"), self._blocks.copy())
+        data["fparams"] = (_own_dim("fparams"), self._fparams.copy())
+        bond_arrays = (*self.bonds()[:3], self._bonds.alive.copy())  # the flags with their state
         for name, values in zip(_BOND_NAMES, bond_arrays, strict=True):  # the rest follows
             data[name] = ("bond", values)
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
@@ -489,21 +498,25 @@ class BlockModel:
             bounded=bool(state.attrs.get("surface_bounded", 0)),
         )
         self.edge_reached = False
-        for name in cls._STATE_ARRAYS:
-            if name.lstrip("_") in state:  # files of 0.4 and before: no neighbour list
-                setattr(self, name, np.array(state[name.lstrip("_")].values, order="C"))
-        if "nbr_j" not in state:
-            self._drift, self._nlist = np.zeros(1), np.zeros(2, np.int64)
-            self._nbr_ptr = np.zeros(self.x.size + 1, np.int32)
-            self._nbr_j = np.empty(self.x.size + 16, np.int32)
+
+        def saved(name):
+            if name not in state:
+                raise ValueError(f"BlockModel state is invalid: it has no {name!r}")
+            return np.array(state[name].values, order="C")
+
+        self._kin = Kinematics(*(saved(name) for name in Kinematics._fields))
+        n = self._kin.x.size
+        ledger = new_ledger(n, 0)._asdict()  # files of 0.4 and before: no neighbour list
+        self._ledger = Ledger(
+            **{name: saved(name) if name in state else a for name, a in ledger.items()}
+        )
+        self._blocks, self._fparams = saved("blocks"), saved("fparams")
         if self._fparams.size < K.N_FPARAMS:  # saved before the bond rule had its slot
             self._fparams = np.concatenate(
                 [self._fparams, np.zeros(K.N_FPARAMS - self._fparams.size)]
             )
             self._fparams[K.BOND_RULE] = BOND_RULES.index(self.params.bond_rule)
-        self._bonds = _bond_arrays(
-            *(np.array(state[name].values) for name in _BOND_NAMES), self.x.size
-        )
+        self._bonds = bond_tables(*(saved(name) for name in _BOND_NAMES), n)
         self.threads = _threads(None)
         self._info = np.zeros(4, dtype=np.int64)
         self._check_state()
@@ -523,17 +536,19 @@ class BlockModel:
         def fail(what):
             raise ValueError(f"BlockModel state is invalid: {what}")
 
-        shapes = {name: (n,) for name in ("x", "y", "vx", "vy", "_x0", "_y0", "moving_flags")}
-        shapes.update({name: (n,) for name in ("_trigger_step", "_ax", "_ay", "_afr")})
-        shapes.update({"_fx": (n,), "_fy": (n,), "_blocks": (K.N_BLOCK_PROPS, n)})
-        shapes.update({"_clock": (3,), "_counters": (4,), "_nlist": (2,), "_drift": (1,)})
-        shapes.update({"_fparams": (K.N_FPARAMS,), "_nbr_ptr": (n + 1,)})
+        arrays = {**self._kin._asdict(), **self._ledger._asdict()}
+        arrays.update(blocks=self._blocks, fparams=self._fparams)
+        shapes = {name: (n,) for name in Kinematics._fields}
+        shapes.update(ledger_shapes(n), blocks=(K.N_BLOCK_PROPS, n), fparams=(K.N_FPARAMS,))
         for name, shape in shapes.items():
-            if getattr(self, name).shape != shape:
-                fail(f"{name.lstrip('_')} has shape {getattr(self, name).shape}, not {shape}")
-        for name in ("x", "y", "vx", "vy", "_x0", "_y0", "_ax", "_ay", "_afr", "_fx", "_fy"):
-            if not np.isfinite(getattr(self, name)).all():
-                fail(f"{name.lstrip('_')} holds non-finite values")
+            if shape is not None and arrays[name].shape != shape:
+                fail(f"{name} has shape {arrays[name].shape}, not {shape}")
+        for name, a in self._kin._asdict().items():
+            dtype = KINEMATICS_DTYPES.get(name, np.dtype(np.float64))
+            if a.dtype != dtype:
+                fail(f"{name} has dtype {a.dtype}, not {dtype}")
+            if dtype.kind == "f" and not np.isfinite(a).all():
+                fail(f"{name} holds non-finite values")
         b = self._blocks
         rows = {"mass": b[K.MASS] > 0, "water": b[K.WATER_BASE] >= 0}
         rows.update({"water_rate": b[K.WATER_RATE] >= 0, "water_ref": b[K.WATER_REF] > 0})
@@ -546,7 +561,7 @@ class BlockModel:
                      f"{int(np.flatnonzero(~ok)[0])})")  # fmt: skip
         if not np.isin(self.moving_flags, (0, 1)).all():
             fail("moving flags other than 0 and 1")
-        if self._counters[0] != int(self.moving_flags.sum()) or self._clock[0] < 0:
+        if self._ledger.counters[0] != int(self.moving_flags.sum()) or self._ledger.clock[0] < 0:
             fail("its counters do not match its blocks")
         bi, bj, rest, _ = self.bonds()
         flags = (K.BOND_BROKEN, K.BOND_INTACT, K.BOND_UNLISTED)
@@ -554,15 +569,15 @@ class BlockModel:
             (bi >= 0).all()
             and (bj < n).all()
             and (bi < bj).all()
-            and np.isin(self._bonds[3], flags).all()
+            and np.isin(self._bonds.alive, flags).all()
         ):
             fail(f"bond ends outside the {n} blocks, or bad bond flags")
         if not (np.isfinite(rest) & (rest > 0)).all():
             fail("bond rest lengths must be finite and > 0")
-        ptr, count = self._nbr_ptr, int(self._nlist[0])
-        if ptr[0] != 0 or (np.diff(ptr) < 0).any() or ptr[-1] != count or count > self._nbr_j.size:
+        ptr, nbr_j, count = self._ledger.nbr_ptr, self._ledger.nbr_j, int(self._ledger.nlist[0])
+        if ptr[0] != 0 or (np.diff(ptr) < 0).any() or ptr[-1] != count or count > nbr_j.size:
             fail("its neighbour list does not fit its blocks")
-        if count and not ((self._nbr_j[:count] >= 0) & (self._nbr_j[:count] < n)).all():
+        if count and not ((nbr_j[:count] >= 0) & (nbr_j[:count] < n)).all():
             fail(f"neighbour indices outside the {n} blocks")
 
     # -------------------------------------------------------------------- run
@@ -630,16 +645,16 @@ class BlockModel:
         >>> model.quiet_steps(10_000)  # the first block starts to move at the step after
         266
         """
-        if self.moving_flags.any() or self._nlist[1]:
+        if self.moving_flags.any() or self._ledger.nlist[1]:
             return 0
         first = K.next_trigger_step(
             self.step,
             self.step + int(n_max),
-            self._clock,
+            self._ledger.clock,
             self.x,
             self.y,
-            self._fx,
-            self._fy,
+            self._kin.fx,
+            self._kin.fy,
             self._blocks,
             self.surface.zones,
             self.surface.geometry,
@@ -668,29 +683,12 @@ class BlockModel:
         new_index = np.cumsum(keep) - 1
         bi, bj, rest, alive = self.bonds()
         kept = keep[bi] & keep[bj]
-        self._bonds = _bond_arrays(
+        self._bonds = bond_tables(
             new_index[bi[kept]], new_index[bj[kept]], rest[kept], alive[kept], int(keep.sum())
         )
-        for name in (
-            "x",
-            "y",
-            "vx",
-            "vy",
-            "_x0",
-            "_y0",
-            "moving_flags",
-            "_trigger_step",
-            "_ax",
-            "_ay",
-            "_afr",
-            "_fx",
-            "_fy",
-        ):
-            setattr(self, name, np.ascontiguousarray(getattr(self, name)[keep]))
+        self._kin = select_blocks(self._kin, keep)
         self._blocks = np.ascontiguousarray(self._blocks[:, keep])
-        self._counters[0] = int(self.moving_flags.sum())
-        self._nbr_ptr = np.zeros(self.n_blocks + 1, np.int32)
-        self._rebuild_pairs()
+        self._resize_ledger()
 
     def set_positions(self, x, y) -> None:
         """Move the blocks to ``(x, y)`` now and recompute the pair forces there.
@@ -761,7 +759,7 @@ class BlockModel:
             "moving": np.empty((n_rec, n), dtype=np.uint8),
             "scalars": np.empty((n_rec, K.N_SCALARS)),
         }
-        self._clock[2] = self.step
+        self._ledger.clock[2] = self.step
         end = self.step + n_steps
         if progress is None:
             progress = sys.stderr.isatty() and n_steps * n > 10**8
@@ -784,25 +782,21 @@ class BlockModel:
             while self.step < end:
                 target = min(end, self.step + chunk)
                 before = self.step
-                status, self._nbr_j = kernel(
+                status, nbr_j = kernel(
                     target,
-                    self._clock,
-                    self._state(),
+                    self._kin,
                     self._blocks,
                     self.surface.zones,
                     self.surface.geometry,
                     self._bonds,
-                    self._nbr_ptr,
-                    self._nbr_j,
-                    self._nlist,
-                    self._drift,
+                    self._ledger,
                     self._fparams,
-                    self._counters,
                     record_every,
                     rows,
                     self.quiescent_skip,
                     self._info,
                 )
+                self._ledger = self._ledger._replace(nbr_j=nbr_j)
                 if status == K.AT_EDGE:
                     self.edge_reached = True
                     if n_rec:
@@ -829,7 +823,7 @@ class BlockModel:
     def _make_bonds(self, bond_range):
         bi, bj = _close_pairs(self.x, self.y, bond_range * (1.0 + CUTOFF_TOLERANCE))
         rest = np.hypot(self.x[bi] - self.x[bj], self.y[bi] - self.y[bj])
-        self._bonds = _bond_arrays(bi, bj, rest, np.ones(bi.size, np.uint8), self.n_blocks)
+        self._bonds = bond_tables(bi, bj, rest, np.ones(bi.size, np.uint8), self.n_blocks)
 
     def add_blocks(
         self,
@@ -902,24 +896,16 @@ class BlockModel:
             bi, bj = np.minimum(bi, bj).astype(np.int64), np.maximum(bi, bj).astype(np.int64)
             rest = np.asarray(rest, dtype=np.float64)
         old_i, old_j, old_rest, old_alive = self.bonds()
-        self._bonds = _bond_arrays(
+        self._bonds = bond_tables(
             np.concatenate([old_i, bi + n_old]),
             np.concatenate([old_j, bj + n_old]),
             np.concatenate([old_rest, rest]),
             np.concatenate([old_alive, np.ones(bi.size, np.uint8)]),
             n_old + k,
         )
-        zeros = np.zeros(k)
-        self.x, self.y = np.concatenate([self.x, x]), np.concatenate([self.y, y])
-        self.vx, self.vy = np.concatenate([self.vx, vx]), np.concatenate([self.vy, vy])
-        self._x0, self._y0 = np.concatenate([self._x0, x]), np.concatenate([self._y0, y])
+        self._kin = join_blocks(self._kin, new_kinematics(x, y, vx, vy, flags, trig_step))
         self._blocks = np.ascontiguousarray(np.concatenate([self._blocks, props], axis=1))
-        self.moving_flags = np.concatenate([self.moving_flags, flags.astype(np.uint8)])
-        self._trigger_step = np.concatenate([self._trigger_step, trig_step])
-        self._counters[0] = int(self.moving_flags.sum())
-        for name in ("_ax", "_ay", "_afr", "_fx", "_fy"):
-            setattr(self, name, np.concatenate([getattr(self, name), zeros]))
-        self._nbr_ptr = np.zeros(self.n_blocks + 1, np.int32)
+        self._resize_ledger()
         self._check_stability()
         self._rebuild_pairs()
         self._prime()
@@ -927,17 +913,13 @@ class BlockModel:
     def _prime(self):
         """Compute the forces and accelerations of the current state, before the next step."""
         status = K.prime(
-            self._clock,
-            self._state(),
+            self._kin,
             self._blocks,
             self.surface.zones,
             self.surface.geometry,
             self._bonds,
-            self._nbr_ptr,
-            self._nbr_j,
-            self._nlist,
+            self._ledger,
             self._fparams,
-            self._counters,
             self._info,
         )
         self._raise_on(status)
@@ -948,38 +930,19 @@ class BlockModel:
         Every array is a copy of its own, so only arrays swapped in from outside can break
         this (``model.x = model.y``).
         """
-        state = self._state()
-        arrays = [*state[:9], *state[11:], *self._bonds, *rows, self._blocks]
-        arrays += [self._nbr_ptr, self._nbr_j, self._clock, self._nlist, self._drift]
-        arrays += [self._counters, self._info, self._fparams]
-        arrays += [self.surface.zones, self.surface.geometry]
+        arrays = [*self._kin, *self._bonds, *self._ledger, *rows, self._blocks]
+        arrays += [self._info, self._fparams, self.surface.zones, self.surface.geometry]
         if not disjoint(arrays):
             raise ValueError(
                 "the block arrays share memory (were x, y, vx or vy given the same array?): "
                 "each must be an array of its own"
             )
 
-    def _state(self):
-        """Return the per-block arrays the kernels update, in their order.
-
-        The half-step velocities live within one call of the kernels only (the first kick of
-        a step makes them from ``v`` and ``a``): fresh zeros each call, not model state.
-        """
-        return (
-            self.x,
-            self.y,
-            self.vx,
-            self.vy,
-            self._ax,
-            self._ay,
-            self._afr,
-            self._fx,
-            self._fy,
-            np.zeros(self.n_blocks),  # half-step velocities: scratch of one call
-            np.zeros(self.n_blocks),
-            self.moving_flags,
-            self._trigger_step,
-        )
+    def _resize_ledger(self):
+        """Fit the neighbour list to a changed number of blocks (rebuilt now)."""
+        self._ledger.counters[0] = int(self.moving_flags.sum())
+        self._ledger = self._ledger._replace(nbr_ptr=np.zeros(self.n_blocks + 1, np.int32))
+        self._rebuild_pairs()
 
     def _rebuild_pairs(self):
         """Build the neighbour list now; the kernel rebuilds it again at its next step.
@@ -988,16 +951,17 @@ class BlockModel:
         case the positions were changed from outside.
         """
         r_list = self.params.cutoff * (1.0 + CUTOFF_TOLERANCE) + self._fparams[K.SKIN]
-        self._nbr_j, count, ok = K.build_neighbours(
-            self.x, self.y, r_list, self._bonds, self._nbr_ptr, self._nbr_j
+        nbr_j, count, ok = K.build_neighbours(
+            self.x, self.y, r_list, self._bonds, self._ledger.nbr_ptr, self._ledger.nbr_j
         )
+        self._ledger = self._ledger._replace(nbr_j=nbr_j)
         if not ok:
             raise ValueError(
                 "the blocks spread over more than "
                 f"{K.MAX_SPREAD:.0e} cutoffs: positions are not usable"
             )
-        self._nlist[:] = (count, 1)
-        self._drift[0] = 0.0
+        self._ledger.nlist[:] = (count, 1)
+        self._ledger.drift[0] = 0.0
 
     def stable_dt(self) -> float:
         """Return the largest step the bonds allow: ``2 / omega_max`` (velocity Verlet).
@@ -1086,7 +1050,6 @@ class BlockModel:
         raise RuntimeError(f"block-model kernel returned unknown status {status}")
 
 
-_BOOKKEEPING = ("_clock", "_counters", "_fparams", "_nlist", "_drift", "_nbr_ptr", "_nbr_j")
 _BOND_NAMES = ("bond_i", "bond_j", "bond_rest", "bond_alive")
 #: Models with at least this many blocks run the parallel build of the kernels when
 #: ``threads > 1`` (the same bits for any count); smaller ones, or one thread, run the serial
@@ -1109,11 +1072,9 @@ def _threads(threads):
     return int(threads)
 
 
-def _dims(name, arr):
-    """Return the netCDF dimensions of a state array: per block, per property, or its own."""
-    if arr.ndim == 2:
-        return ("block_prop", "block")
-    return (f"{name.lstrip('_')}_dim",) if name in _BOOKKEEPING else ("block",)
+def _own_dim(name):
+    """Return the netCDF dimensions of a saved bookkeeping array: one of its own."""
+    return (f"{name}_dim",)
 
 
 def _block_array(name, values, n=None, *, positive=False, min_=None, allow_inf=False):
@@ -1156,7 +1117,7 @@ def _dynamic_friction(dynamic_friction, n):
 def _close_pairs(x, y, r_max):
     """Pairs ``(i < j)`` closer than ``r_max``, sorted by ``(i, j)``."""
     n = x.size
-    no_bonds = _bond_arrays(np.empty(0), np.empty(0), np.empty(0), np.empty(0), n)
+    no_bonds = bond_tables(np.empty(0), np.empty(0), np.empty(0), np.empty(0), n)
     ptr = np.zeros(n + 1, np.int32)
     nbr_j, count, ok = K.build_neighbours(
         x, y, r_max, no_bonds, ptr, np.empty(8 * n + 16, np.int32)
@@ -1169,39 +1130,6 @@ def _close_pairs(x, y, r_max):
     bi, bj = bi[upper], bj[upper]
     order = np.lexsort((bj, bi))
     return bi[order], bj[order]
-
-
-def _bond_arrays(bi, bj, rest, alive, n):
-    """Build the kernels' bond tables from bonds ``(i, j, rest, alive)`` among ``n`` blocks.
-
-    Returns ``(bond_i, bond_j, rest_kind, bond_alive, out_ptr, in_ptr, in_id, rest_table)``:
-    the bonds with ``i < j`` sorted by ``(i, j)``, each bond's rest length as an index into
-    the table of the distinct rest lengths (uint16; int32 beyond 65,536 of them: a lattice
-    has a handful, like LAMMPS's bond types), block ``i``'s bonds to higher blocks at
-    ``out_ptr[i]:out_ptr[i + 1]`` and the ids of its bonds to lower blocks at
-    ``in_id[in_ptr[i]:in_ptr[i + 1]]`` (see ``_kernels``).
-    """
-    bi, bj = np.asarray(bi, np.int64), np.asarray(bj, np.int64)
-    lo, hi = np.minimum(bi, bj), np.maximum(bi, bj)
-    order = np.lexsort((hi, lo))
-    lo, hi = lo[order], hi[order]
-    rest_table, rest_kind = np.unique(np.asarray(rest, np.float64)[order], return_inverse=True)
-    kind_type = np.uint16 if rest_table.size <= 2**16 else np.int32
-    alive = np.asarray(alive, np.uint8)[order]
-    blocks = np.arange(n + 1)
-    out_ptr = np.searchsorted(lo, blocks).astype(np.int32)
-    by_upper = np.argsort(hi, kind="stable")
-    in_ptr = np.searchsorted(hi[by_upper], blocks).astype(np.int32)
-    return (
-        lo.astype(np.int32),
-        hi.astype(np.int32),
-        rest_kind.reshape(-1).astype(kind_type),
-        np.ascontiguousarray(alive),
-        out_ptr,
-        in_ptr,
-        by_upper.astype(np.int32),
-        np.ascontiguousarray(rest_table),
-    )
 
 
 def _truncated_normal(rng, mean, sd, n):
