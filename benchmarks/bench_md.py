@@ -227,6 +227,83 @@ def pass_times(n_blocks=10**4, warm_steps=300, repeat=20):
     return out
 
 
+def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
+    """ns per block of a stripped step on the sliding lattice: what any kernel must do.
+
+    Three loops over the same arrays as :func:`pass_times` (the lattice in motion): the bonds'
+    2-1 force (positions and rest length read through the bond ends, one square root and one
+    division per bond, no breaking and no flags), each block's gather of its bonds' forces
+    (no contacts), and per block the zone lookup, gravity, dynamic friction and one kick and
+    drift (one square root, three divisions: no stick/slip, no wetting, no drag). A kernel
+    with the full physics costs more than their sum; it is the scale of 3x LAMMPS.
+    """
+    from numba import njit
+
+    from landlab_mdslide.md._noalias import NoAliasCompiler
+
+    compiled = njit(error_model="numpy", pipeline_class=NoAliasCompiler)
+
+    @compiled
+    def bonds(bi, bj, kind, table, x, y, fbx, fby):
+        for m in range(np.uint64(0), np.uint64(bi.size)):
+            i, j = np.uint32(bi[m]), np.uint32(bj[m])
+            dx, dy = x[i] - x[j], y[i] - y[j]
+            inv_r = 1.0 / math.sqrt(dx * dx + dy * dy)
+            s = table[kind[m]] * inv_r
+            f = (s * s - s) * inv_r
+            fbx[m], fby[m] = f * dx, f * dy
+
+    @compiled
+    def gather(out_ptr, in_ptr, in_id, fbx, fby, fx, fy):
+        for i in range(np.uint64(0), np.uint64(fx.size)):
+            gx, gy = 0.0, 0.0
+            for m in range(np.uint32(out_ptr[i]), np.uint32(out_ptr[i + 1])):
+                gx += fbx[m]
+                gy += fby[m]
+            for s in range(np.uint32(in_ptr[i]), np.uint32(in_ptr[i + 1])):
+                gx -= fbx[np.uint32(in_id[s])]
+                gy -= fby[np.uint32(in_id[s])]
+            fx[i], fy[i] = gx, gy
+
+    @compiled
+    def kick_drift(x, y, vx, vy, fx, fy, mass, surf, x0, cell, dt):
+        nsx, nsy = surf.shape[0], surf.shape[1]
+        for i in range(np.uint64(0), np.uint64(x.size)):
+            ix = np.uint64(min(max(int(math.floor((x[i] - x0) / cell)), 0), nsx - 1))
+            iy = np.uint64(min(max(int(math.floor((y[i] - x0) / cell)), 0), nsy - 1))
+            inv_m = 1.0 / mass[i]
+            a_x = (mass[i] * surf[ix, iy, 5] + fx[i]) * inv_m
+            a_y = (mass[i] * surf[ix, iy, 6] + fy[i]) * inv_m
+            nvx, nvy = vx[i] + dt * a_x, vy[i] + dt * a_y
+            scale = 1.0 - dt * surf[ix, iy, 2] * surf[ix, iy, 7] / math.sqrt(nvx**2 + nvy**2)
+            vx[i], vy[i] = nvx * scale, nvy * scale
+            x[i] += dt * vx[i]
+            y[i] += dt * vy[i]
+
+    nx, ny = lattice_shape(n_blocks)
+    model = BlockModel.lattice(nx, ny, SLIDING, seed=1, threads=1)
+    model.advance(warm_steps)
+    b, n, geom = model._bonds, model.n_blocks, model.surface.geometry
+    x, y, vx, vy = (a.copy() for a in (model.x, model.y, model.vx, model.vy))
+    fbx, fby, fx, fy = np.zeros(b.i.size), np.zeros(b.i.size), np.zeros(n), np.zeros(n)
+    calls = {
+        "bonds": lambda: bonds(b.i, b.j, b.rest_kind, b.rest_table, x, y, fbx, fby),
+        "gather": lambda: gather(b.out_ptr, b.in_ptr, b.in_id, fbx, fby, fx, fy),
+        "kick_drift": lambda: kick_drift(
+            x, y, vx, vy, fx, fy, model.mass, model.surface.zones, geom[1], geom[2], 1e-3
+        ),
+    }
+    out = {"blocks": n}
+    for name, call in calls.items():
+        call()
+        start = time.perf_counter()
+        for _ in range(repeat):
+            call()
+        out[f"{name}_ns_per_block"] = 1e9 * (time.perf_counter() - start) / repeat / n
+    out["total_ns_per_block"] = sum(out[f"{name}_ns_per_block"] for name in calls)
+    return out
+
+
 def fs_screen(n=1000, repeat=3):
     """FS screen + patch labelling of an ``n x n`` grid, as the component does per step."""
     from landlab_mdslide import coupling as cp
@@ -358,6 +435,20 @@ def main(argv=None):
         f"{parts['forces_and_stick_slip_ns_per_block']:.1f}, one neighbour rebuild "
         f"{parts['neighbour_rebuild_ns_per_block']:.1f}"
     )
+    floor = step_floor()
+    lammps_10k = next((r for r in rows if r["case"] == "lammps"), None)
+    target = (
+        ""
+        if lammps_10k is None
+        else (f"; 3x LAMMPS is {lammps_10k['ns_per_particle_step'] / 3:.1f} ns")
+    )
+    print(
+        f"floor of a step ({floor['blocks']} blocks, one thread; bonds' force, gather, zone, "
+        f"gravity, friction, kick, drift; nothing else), ns per block: bonds "
+        f"{floor['bonds_ns_per_block']:.1f}, gather {floor['gather_ns_per_block']:.1f}, kick "
+        f"and drift {floor['kick_drift_ns_per_block']:.1f}, total "
+        f"{floor['total_ns_per_block']:.1f}{target}"
+    )
     screen = fs_screen()
     print(
         f"FS screen + patch labelling of a {screen['nodes']:,} node grid: "
@@ -379,6 +470,7 @@ def main(argv=None):
         "rows": rows,
         "quiescent": q,
         "passes": parts,
+        "floor": floor,
         "fs_screen": screen,
         "state_memory": memory,
     }

@@ -190,15 +190,15 @@ def _near_edge(x, y, geom, nsx, nsy):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _is_wall(x, y, surf, geom):
-    ix, iy = _zone(x, y, geom, surf.shape[0], surf.shape[1])
-    return surf[ix, iy, WALL] == 1.0
+def _zone_of(i, x, y, geom, surf):
+    """Zone indices of block ``i`` on ``surf`` (clamped: see :func:`_zone`)."""
+    return _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _is_outlet(x, y, surf, geom):
+def _is_wall(x, y, surf, geom):
     ix, iy = _zone(x, y, geom, surf.shape[0], surf.shape[1])
-    return surf[ix, iy, WALL] == 2.0
+    return surf[ix, iy, WALL] == 1.0
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
@@ -226,7 +226,7 @@ def _decay(i, water, blocks):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _block_terms(i, water, decay, x, y, vx, vy, fx, fy, blocks, surf, geom):
+def _block_terms(i, water, decay, zone, vx, vy, fx, fy, blocks, surf):
     """Active force, static threshold and dynamic-friction deceleration of block ``i``.
 
     Paper eq. "condition": ``F_a = F_g + sum_j F_ij - mu v`` with ``F_g = m* g_t`` (eq. 1,
@@ -237,9 +237,9 @@ def _block_terms(i, water, decay, x, y, vx, vy, fx, fy, blocks, surf, geom):
     of the grid component, the turbulent term ``g |v|^2 / (xi h)`` with the velocity ``(vx,
     vy)`` passed in (the half-step velocity). The zone's cohesion is scaled by the block's
     ``area`` (1 in paper mode, where cohesion is a force per block). ``decay`` is the
-    wetting factor of ``water`` (:func:`_decay`).
+    wetting factor of ``water`` (:func:`_decay`), ``zone`` the block's (:func:`_zone_of`).
     """
-    ix, iy = _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
+    ix, iy = zone
     m_star = blocks[MASS, i] + water
     mu_s = friction_at(surf[ix, iy, MU_S], surf[ix, iy, MU_SLOW], decay)
     if blocks[MU_DYN_DRY, i] >= 0.0:  # the moving soil carries its own rheology
@@ -271,7 +271,7 @@ def _loaded(fa_x, fa_y, threshold):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
+def _surely_stable(i, water, zone, fx, fy, blocks, surf):
     """Tell whether static block ``i`` holds whatever its wetting: ``|F_a| < F_s,min + c'``.
 
     The threshold is at least ``m* g cos(alpha) mu_floor + c'``
@@ -279,7 +279,7 @@ def _surely_stable(i, water, x, y, fx, fy, blocks, surf, geom):
     exponential to know it stays put. Exact: it says yes only where :func:`_loaded` would say
     no (the same ``F_a``, a threshold no larger).
     """
-    ix, iy = _zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])
+    ix, iy = zone
     m_star = blocks[MASS, i] + water
     # F_a of _block_terms at rest: its viscous term, - drag * 0.0, subtracts +0.0 (drag is
     # finite), which leaves every value as it is
@@ -737,8 +737,9 @@ def block_loads(clock, x, y, vx, vy, fx, fy, blocks, surf, geom, out_force, out_
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
         _, fa_x, fa_y, threshold, _ = _block_terms(
-            i, w, _decay(i, w, blocks), x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
-        )
+            i, w, _decay(i, w, blocks), _zone_of(i, x, y, geom, surf), vx[i], vy[i], fx, fy,
+            blocks, surf,
+        )  # fmt: skip
         out_force[i] = _norm(fa_x, fa_y)
         out_threshold[i] = threshold
 
@@ -821,8 +822,9 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
         rate = _trigger_search_terms(i, x, y, fx, fy, blocks, surf, geom)[0]
         w = _water(i, step + 1, clock, blocks)
         m_star, fa_x, fa_y, threshold, _ = _block_terms(
-            i, w, _decay(i, w, blocks), x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
-        )
+            i, w, _decay(i, w, blocks), _zone_of(i, x, y, geom, surf), 0.0, 0.0, fx, fy,
+            blocks, surf,
+        )  # fmt: skip
         if _loaded(fa_x, fa_y, threshold):
             first[i] = step + 1
         elif rate == 0.0:
@@ -837,11 +839,12 @@ def next_trigger_step(step, step_end, clock, x, y, fx, fy, blocks, surf, geom):
         rate, g_t, g_n, mu_floor, p_mag, cohesion = _trigger_search_terms(
             i, x, y, fx, fy, blocks, surf, geom
         )
+        zone = _zone_of(i, x, y, geom, surf)
         k = first[i]
         while k < best:
             w = _water(i, k, clock, blocks)
             m_star, fa_x, fa_y, threshold, _ = _block_terms(
-                i, w, _decay(i, w, blocks), x, y, 0.0, 0.0, fx, fy, blocks, surf, geom
+                i, w, _decay(i, w, blocks), zone, 0.0, 0.0, fx, fy, blocks, surf
             )
             if _loaded(fa_x, fa_y, threshold):
                 best = k
@@ -1020,9 +1023,10 @@ def _forces_and_update_chunk(
         # written out: numba's inlining of a helper here compiles to a loop several times
         # slower (measured), as it does for the pair loops above
         w = _water(i, step, clock, blocks)
-        if not moving[i] and _surely_stable(i, w, x, y, fx, fy, blocks, surf, geom):
+        zone = _zone_of(i, x, y, geom, surf)
+        if not moving[i] and _surely_stable(i, w, zone, fx, fy, blocks, surf):
             continue  # stays static; its a and a_fric are set when it triggers
-        if walls and _is_outlet(x[i], y[i], surf, geom):
+        if walls and surf[zone[0], zone[1], WALL] == 2.0:
             if moving[i]:  # an outlet: the block has left the grid, it stops for good
                 vx[i] = 0.0
                 vy[i] = 0.0
@@ -1033,9 +1037,9 @@ def _forces_and_update_chunk(
         if w != last_water or w_ref != last_ref:  # blocks in a row share their water: one
             last_water, last_ref, decay = w, w_ref, _decay(i, w, blocks)  # exp for all
         m_star, fa_x, fa_y, threshold, a_fric = _block_terms(
-            i, w, decay, x, y, vhx[i], vhy[i], fx, fy, blocks, surf, geom
+            i, w, decay, zone, vhx[i], vhy[i], fx, fy, blocks, surf
         )
-        if walls and near[_zone(x[i], y[i], geom, surf.shape[0], surf.shape[1])] != 0:
+        if walls and near[zone] != 0:
             if fa_x != 0.0 and _is_wall(x[i] + math.copysign(probe, fa_x), y[i], surf, geom):
                 fa_x = 0.0
             if fa_y != 0.0 and _is_wall(x[i], y[i] + math.copysign(probe, fa_y), surf, geom):
@@ -1290,8 +1294,9 @@ def prime(kin, blocks, surf, geom, bonds, ledger, fparams, info):
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
         m_star, fa_x, fa_y, _, a_fric = _block_terms(
-            i, w, _decay(i, w, blocks), x, y, vx[i], vy[i], fx, fy, blocks, surf, geom
-        )
+            i, w, _decay(i, w, blocks), _zone_of(i, x, y, geom, surf), vx[i], vy[i], fx, fy,
+            blocks, surf,
+        )  # fmt: skip
         ax[i] = fa_x / m_star
         ay[i] = fa_y / m_star
         afr[i] = a_fric
