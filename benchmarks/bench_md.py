@@ -198,7 +198,7 @@ def pass_times(n_blocks=10**4, warm_steps=300, repeat=20):
     geom = K._geom_tuple(model.surface.geometry)
     kin, led, n = model._kin, model._ledger, model.n_blocks
     vh = model.vx.copy(), model.vy.copy()  # half-step velocities: scratch of the passes
-    fb = np.zeros(model.n_bonds), np.zeros(model.n_bonds)
+    fb = np.zeros(model._bonds.i.size), np.zeros(model._bonds.i.size)  # the kernels' bonds
     r_list = SLIDING.cutoff * (1 + 1e-9) + 0.3 * SLIDING.spacing
     near = np.zeros((1, 1), np.uint8)  # no walls: unused
     zones, bonds, fparams = model.surface.zones, model._bonds, model._fparams

@@ -281,6 +281,42 @@ def test_a_broken_bond_is_a_contact_at_once_without_a_list_rebuild(free_params):
     assert checked >= 3
 
 
+@pytest.mark.parametrize("damping", [0.0, 0.3])
+def test_bonds_broken_and_listed_leave_the_bond_pass_with_the_same_bits(
+    free_params, damping, monkeypatch
+):
+    # a jostled lattice whose bonds break: once most of them are broken and listed as
+    # contacts, the kernels' bonds leave them out (their force there is 0); every bit of the
+    # run is that of a model that keeps them all, and bonds() and state() still hold them
+    from landlab_mdslide.md import model as model_module
+
+    def jostled():
+        rng = np.random.default_rng(7)
+        x, y = np.meshgrid(np.arange(8.0), np.arange(8.0))
+        n = x.size
+        return BlockModel(
+            x.ravel(), y.ravel(), np.ones(n), free_params, vx=rng.normal(0.0, 0.6, n),
+            vy=rng.normal(0.0, 0.6, n), break_force=0.3, contact_damping=damping,
+        )  # fmt: skip
+
+    dropping = jostled()
+    keeping = jostled()
+    runs = []
+    for model, fraction in ((dropping, model_module.DROP_BROKEN_FRACTION), (keeping, 2.0)):
+        monkeypatch.setattr(model_module, "DROP_BROKEN_FRACTION", fraction)
+        runs.append([model.run(40, record_every=10) for _ in range(10)])
+    assert dropping._bonds.i.size < 0.75 * dropping.n_bonds  # left out: most broke
+    assert keeping._bonds.i.size == keeping.n_bonds
+    for a, b in zip(*runs, strict=True):
+        for name in ("x", "y", "vx", "vy", "kinetic_energy", "potential_energy"):
+            np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+    for a, b in zip(dropping.bonds(), keeping.bonds(), strict=True):
+        np.testing.assert_array_equal(a, b)
+    saved_a, saved_b = dropping.state(), keeping.state()
+    np.testing.assert_array_equal(saved_a["bond_alive"].values, saved_b["bond_alive"].values)
+    assert dropping.n_broken == keeping.n_broken > 0
+
+
 @pytest.mark.parametrize("crowded", [False, True])
 def test_the_pair_list_is_the_same_whether_its_rows_spill_or_not(free_params, crowded):
     # the list is built in one scan into rows of LIST_ROW entries per block, and by a second

@@ -325,7 +325,7 @@ class BlockModel:
     @property
     def n_bonds(self) -> int:
         """Number of bonds made at construction."""
-        return self._bonds.i.size
+        return self._all_bonds.i.size
 
     def bonds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Return the bonds made so far as copies: ends ``i < j``, rest length, intact flag.
@@ -339,7 +339,7 @@ class BlockModel:
         >>> rest.round(3).tolist()
         [1.0, 1.0, 1.414, 1.414, 1.0, 1.0]
         """
-        b = self._bonds
+        b = self._bond_record()
         intact = (b.alive == K.BOND_INTACT).astype(np.uint8)
         return b.i.copy(), b.j.copy(), b.rest_table[b.rest_kind], intact
 
@@ -457,7 +457,7 @@ class BlockModel:
         )
         data["blocks"] = (("block_prop", "block"), self._blocks.copy())
         data["fparams"] = (_own_dim("fparams"), self._fparams.copy())
-        bond_arrays = (*self.bonds()[:3], self._bonds.alive.copy())  # the flags with their state
+        bond_arrays = (*self.bonds()[:3], self._bond_record().alive.copy())  # flags as they are
         for name, values in zip(_BOND_NAMES, bond_arrays, strict=True):  # the rest follows
             data[name] = ("bond", values)
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
@@ -516,7 +516,7 @@ class BlockModel:
                 [self._fparams, np.zeros(K.N_FPARAMS - self._fparams.size)]
             )
             self._fparams[K.BOND_RULE] = BOND_RULES.index(self.params.bond_rule)
-        self._bonds = bond_tables(*(saved(name) for name in _BOND_NAMES), n)
+        self._set_bonds(bond_tables(*(saved(name) for name in _BOND_NAMES), n))
         self.threads = _threads(None)
         self._info = np.zeros(4, dtype=np.int64)
         self._check_state()
@@ -569,7 +569,7 @@ class BlockModel:
             (bi >= 0).all()
             and (bj < n).all()
             and (bi < bj).all()
-            and np.isin(self._bonds.alive, flags).all()
+            and np.isin(self._all_bonds.alive, flags).all()
         ):
             fail(f"bond ends outside the {n} blocks, or bad bond flags")
         if not (np.isfinite(rest) & (rest > 0)).all():
@@ -683,8 +683,10 @@ class BlockModel:
         new_index = np.cumsum(keep) - 1
         bi, bj, rest, alive = self.bonds()
         kept = keep[bi] & keep[bj]
-        self._bonds = bond_tables(
-            new_index[bi[kept]], new_index[bj[kept]], rest[kept], alive[kept], int(keep.sum())
+        self._set_bonds(
+            bond_tables(
+                new_index[bi[kept]], new_index[bj[kept]], rest[kept], alive[kept], int(keep.sum())
+            )
         )
         self._kin = select_blocks(self._kin, keep)
         self._blocks = np.ascontiguousarray(self._blocks[:, keep])
@@ -777,6 +779,7 @@ class BlockModel:
         return records
 
     def _run_chunks(self, kernel, rows, end, chunk, record_every, n_rec, progress, n_steps):
+        self._drop_listed_broken_bonds()
         self._check_disjoint(rows)
         with tqdm(total=n_steps, disable=not progress, desc="block model", unit="step") as bar:
             while self.step < end:
@@ -820,10 +823,40 @@ class BlockModel:
         pad = 2.0 * extent + 10.0 * self.params.zone_size
         return (self.x.min(), self.x.max() + pad, self.y.min(), self.y.max())
 
+    def _set_bonds(self, bonds):
+        """Take ``bonds`` as the bonds made so far, every one of them in the kernels' set."""
+        self._all_bonds = self._bonds = bonds
+        self._live_bonds = None  # the kernels' bond m is bond m of the record
+
+    def _bond_record(self):
+        """Return every bond made so far, with the flags the kernels left in their set."""
+        if self._live_bonds is not None:
+            self._all_bonds.alive[self._live_bonds] = self._bonds.alive
+        return self._all_bonds
+
+    def _drop_listed_broken_bonds(self):
+        """Leave out of the kernels' bonds those broken and listed as contacts, when many.
+
+        Such a bond (``BOND_BROKEN``) is a contact of the neighbour list for good and adds a
+        zero force in the bond pass, so the pass gets the same sums, bit for bit, without
+        it, and a failing slope's patch soon has most of its bonds broken. Done when more
+        than :data:`DROP_BROKEN_FRACTION` of the set is such, so at most a few dozen times
+        in a run; :meth:`bonds` and :meth:`state` still give every bond made.
+        """
+        alive = self._bonds.alive
+        if not np.count_nonzero(alive == K.BOND_BROKEN) > DROP_BROKEN_FRACTION * alive.size:
+            return
+        record = self._bond_record()
+        live = np.flatnonzero(record.alive != K.BOND_BROKEN)
+        rest = record.rest_table[record.rest_kind[live]]
+        i, j = record.i[live], record.j[live]
+        self._bonds = bond_tables(i, j, rest, record.alive[live], self.n_blocks)
+        self._live_bonds = live
+
     def _make_bonds(self, bond_range):
         bi, bj = _close_pairs(self.x, self.y, bond_range * (1.0 + CUTOFF_TOLERANCE))
         rest = np.hypot(self.x[bi] - self.x[bj], self.y[bi] - self.y[bj])
-        self._bonds = bond_tables(bi, bj, rest, np.ones(bi.size, np.uint8), self.n_blocks)
+        self._set_bonds(bond_tables(bi, bj, rest, np.ones(bi.size, np.uint8), self.n_blocks))
 
     def add_blocks(
         self,
@@ -896,12 +929,14 @@ class BlockModel:
             bi, bj = np.minimum(bi, bj).astype(np.int64), np.maximum(bi, bj).astype(np.int64)
             rest = np.asarray(rest, dtype=np.float64)
         old_i, old_j, old_rest, old_alive = self.bonds()
-        self._bonds = bond_tables(
-            np.concatenate([old_i, bi + n_old]),
-            np.concatenate([old_j, bj + n_old]),
-            np.concatenate([old_rest, rest]),
-            np.concatenate([old_alive, np.ones(bi.size, np.uint8)]),
-            n_old + k,
+        self._set_bonds(
+            bond_tables(
+                np.concatenate([old_i, bi + n_old]),
+                np.concatenate([old_j, bj + n_old]),
+                np.concatenate([old_rest, rest]),
+                np.concatenate([old_alive, np.ones(bi.size, np.uint8)]),
+                n_old + k,
+            )
         )
         self._kin = join_blocks(self._kin, new_kinematics(x, y, vx, vy, flags, trig_step))
         self._blocks = np.ascontiguousarray(np.concatenate([self._blocks, props], axis=1))
@@ -1051,6 +1086,9 @@ class BlockModel:
 
 
 _BOND_NAMES = ("bond_i", "bond_j", "bond_rest", "bond_alive")
+#: The kernels' bonds leave out those broken and listed as contacts once they are more than
+#: this share of the set (see ``BlockModel._drop_listed_broken_bonds``).
+DROP_BROKEN_FRACTION = 0.25
 #: Models with at least this many blocks run the parallel build of the kernels when
 #: ``threads > 1`` (the same bits for any count); smaller ones, or one thread, run the serial
 #: build, which starts no thread pool (OpenMP's is not fork-safe once started).
