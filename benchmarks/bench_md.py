@@ -234,11 +234,13 @@ def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
     2-1 force (positions and rest length read through the bond ends, one square root and one
     division per bond, no breaking and no flags), each block's gather of its bonds' forces
     (no contacts), and per block the zone lookup, gravity, dynamic friction and one kick and
-    drift (one square root, three divisions: no stick/slip, no wetting, no drag). A kernel
-    with the full physics costs more than their sum; it is the scale of 3x LAMMPS.
+    drift (one square root, three divisions: no stick/slip, no wetting, no drag), each the
+    fastest of five batches. A kernel with the full physics costs more than their sum, which
+    is to be read against 3x LAMMPS.
     """
     from numba import njit
 
+    from landlab_mdslide.md import _kernels as K
     from landlab_mdslide.md._noalias import NoAliasCompiler
 
     compiled = njit(error_model="numpy", pipeline_class=NoAliasCompiler)
@@ -265,17 +267,20 @@ def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
                 gy -= fby[np.uint32(in_id[s])]
             fx[i], fy[i] = gx, gy
 
+    g_x, g_y, mu_d, g_n = K.G_X, K.G_Y, K.MU_D, K.G_NORMAL
+
     @compiled
-    def kick_drift(x, y, vx, vy, fx, fy, mass, surf, x0, cell, dt):
+    def kick_drift(x, y, vx, vy, fx, fy, mass, surf, x0, y0, cell, dt):
         nsx, nsy = surf.shape[0], surf.shape[1]
         for i in range(np.uint64(0), np.uint64(x.size)):
             ix = np.uint64(min(max(int(math.floor((x[i] - x0) / cell)), 0), nsx - 1))
-            iy = np.uint64(min(max(int(math.floor((y[i] - x0) / cell)), 0), nsy - 1))
+            iy = np.uint64(min(max(int(math.floor((y[i] - y0) / cell)), 0), nsy - 1))
             inv_m = 1.0 / mass[i]
-            a_x = (mass[i] * surf[ix, iy, 5] + fx[i]) * inv_m
-            a_y = (mass[i] * surf[ix, iy, 6] + fy[i]) * inv_m
+            a_x = (mass[i] * surf[ix, iy, g_x] + fx[i]) * inv_m
+            a_y = (mass[i] * surf[ix, iy, g_y] + fy[i]) * inv_m
             nvx, nvy = vx[i] + dt * a_x, vy[i] + dt * a_y
-            scale = 1.0 - dt * surf[ix, iy, 2] * surf[ix, iy, 7] / math.sqrt(nvx**2 + nvy**2)
+            friction = dt * surf[ix, iy, mu_d] * surf[ix, iy, g_n]
+            scale = 1.0 - friction / math.sqrt(nvx**2 + nvy**2)
             vx[i], vy[i] = nvx * scale, nvy * scale
             x[i] += dt * vx[i]
             y[i] += dt * vy[i]
@@ -290,16 +295,30 @@ def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
         "bonds": lambda: bonds(b.i, b.j, b.rest_kind, b.rest_table, x, y, fbx, fby),
         "gather": lambda: gather(b.out_ptr, b.in_ptr, b.in_id, fbx, fby, fx, fy),
         "kick_drift": lambda: kick_drift(
-            x, y, vx, vy, fx, fy, model.mass, model.surface.zones, geom[1], geom[2], 1e-3
+            x,
+            y,
+            vx,
+            vy,
+            fx,
+            fy,
+            model.mass,
+            model.surface.zones,
+            geom[K.G_A0],
+            geom[K.G_B0],
+            geom[K.G_AX],
+            1e-3,
         ),
     }
     out = {"blocks": n}
     for name, call in calls.items():
         call()
-        start = time.perf_counter()
-        for _ in range(repeat):
-            call()
-        out[f"{name}_ns_per_block"] = 1e9 * (time.perf_counter() - start) / repeat / n
+        best = math.inf  # a floor: the fastest of five batches
+        for _ in range(5):
+            start = time.perf_counter()
+            for _ in range(repeat):
+                call()
+            best = min(best, time.perf_counter() - start)
+        out[f"{name}_ns_per_block"] = 1e9 * best / repeat / n
     out["total_ns_per_block"] = sum(out[f"{name}_ns_per_block"] for name in calls)
     return out
 

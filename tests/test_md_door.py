@@ -100,6 +100,16 @@ def test_block_arrays_that_share_memory_are_refused_before_a_step():
     np.testing.assert_array_equal(model.x, x_before)
 
 
+def test_arrays_made_to_share_memory_after_a_run_are_refused_too():
+    # the check is skipped for the arrays it last passed, not for arrays swapped in since
+    model = BlockModel.lattice(6, 4, PAPER, seed=1)
+    model.advance(5)
+    model.vy = model.vx
+    with pytest.raises(ValueError, match="share memory"):
+        model.advance(5)
+    assert model.step == 5
+
+
 def test_disjoint_tells_overlapping_views_from_separate_arrays():
     from landlab_mdslide.md._noalias import disjoint
 
@@ -126,3 +136,36 @@ def test_a_position_or_velocity_of_the_wrong_length_is_refused_and_changes_nothi
     with pytest.raises(ValueError, match=rf"{name} must have shape \(24,\)"):
         setattr(model, name, np.zeros(23))
     np.testing.assert_array_equal(getattr(model, name), before)
+
+
+def test_a_refused_add_blocks_changes_nothing():
+    # the new blocks are refused only once the stability check sees them with their bonds
+    model = BlockModel.lattice(4, 2, PAPER, seed=1)
+    model.run(50)
+    before = model.state()
+    with pytest.raises(ValueError, match="beyond the stability limit"):
+        model.add_blocks([5.0, 5.0], [0.0, 1.0], [1e-9, 1e-9])
+    after = model.state()
+    assert (model.n_blocks, model.n_bonds) == (8, 16)
+    for name in before.data_vars:
+        if name != "nbr_j":  # its unused tail is scratch
+            np.testing.assert_array_equal(after[name].values, before[name].values, name)
+    np.testing.assert_array_equal(
+        model.run(20).x.values, BlockModel.from_state(before).run(20).x.values
+    )
+
+
+def test_a_read_only_position_array_is_refused():
+    model = BlockModel.lattice(4, 2, PAPER, seed=1)
+    frozen = np.zeros(8)
+    frozen.setflags(write=False)
+    with pytest.raises(ValueError, match="vx must be a writeable array"):
+        model.vx = frozen
+
+
+@pytest.mark.parametrize(("name", "dtype"), [("nbr_j", np.int64), ("blocks", np.float32)])
+def test_a_state_whose_ledger_or_properties_have_another_dtype_is_refused(name, dtype):
+    state = _state()
+    state[name] = state[name].astype(dtype)
+    with pytest.raises(ValueError, match=f"{name} has dtype"):
+        BlockModel.from_state(state)

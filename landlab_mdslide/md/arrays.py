@@ -143,6 +143,17 @@ class Ledger(NamedTuple):
     nbr_j: np.ndarray
 
 
+#: The dtype of each :class:`Ledger` field.
+LEDGER_DTYPES = {
+    "clock": np.dtype(np.int64),
+    "counters": np.dtype(np.int64),
+    "nlist": np.dtype(np.int64),
+    "drift": np.dtype(np.float64),
+    "nbr_ptr": np.dtype(np.int32),
+    "nbr_j": np.dtype(np.int32),
+}
+
+
 def ledger_shapes(n: int) -> dict:
     """Return the shape each :class:`Ledger` field has for ``n`` blocks (``None``: any)."""
     return {

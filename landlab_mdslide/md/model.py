@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import functools
 import math
+import operator
 import sys
 
 import numba
@@ -14,6 +16,7 @@ from . import _kernels as K
 from ._noalias import disjoint
 from .arrays import (
     KINEMATICS_DTYPES,
+    LEDGER_DTYPES,
     Kinematics,
     Ledger,
     bond_tables,
@@ -31,6 +34,27 @@ from .surface import Surface
 MIN_DISTANCE_FRACTION = 0.1
 #: Verlet-list skin as a fraction of the spacing.
 SKIN_FRACTION = 0.3
+
+
+def _all_or_nothing(method):
+    """Make a method that changes the model's arrays change nothing when it raises."""
+
+    @functools.wraps(method)
+    def call(self, *args, **kwargs):
+        groups = (self._kin, self._bonds, self._all_bonds, self._ledger)
+        others = (self._blocks, self._live_bonds)
+        saved = [[a.copy() for a in group] for group in groups] + [[self._blocks.copy()]]
+        try:
+            return method(self, *args, **kwargs)
+        except BaseException:
+            for group, copies in zip((*groups, others[:1]), saved, strict=True):
+                for a, copy in zip(group, copies, strict=True):
+                    a[...] = copy
+            self._kin, self._bonds, self._all_bonds, self._ledger = groups
+            self._blocks, self._live_bonds = others
+            raise
+
+    return call
 
 
 def _kinematic(name, doc):
@@ -315,6 +339,8 @@ class BlockModel:
         arr = np.ascontiguousarray(value, dtype=np.float64)
         if arr.shape != (self.n_blocks,):
             raise ValueError(f"{name} must have shape ({self.n_blocks},), got {arr.shape}")
+        if not arr.flags.writeable:
+            raise ValueError(f"{name} must be a writeable array (the model updates it)")
         self._kin = self._kin._replace(**{name: arr})
 
     @property
@@ -543,11 +569,13 @@ class BlockModel:
         for name, shape in shapes.items():
             if shape is not None and arrays[name].shape != shape:
                 fail(f"{name} has shape {arrays[name].shape}, not {shape}")
+        dtypes = {name: KINEMATICS_DTYPES.get(name, np.dtype(np.float64)) for name in shapes}
+        dtypes.update(LEDGER_DTYPES, blocks=np.dtype(np.float64), fparams=np.dtype(np.float64))
+        for name, dtype in dtypes.items():
+            if arrays[name].dtype != dtype:
+                fail(f"{name} has dtype {arrays[name].dtype}, not {dtype}")
         for name, a in self._kin._asdict().items():
-            dtype = KINEMATICS_DTYPES.get(name, np.dtype(np.float64))
-            if a.dtype != dtype:
-                fail(f"{name} has dtype {a.dtype}, not {dtype}")
-            if dtype.kind == "f" and not np.isfinite(a).all():
+            if a.dtype.kind == "f" and not np.isfinite(a).all():
                 fail(f"{name} holds non-finite values")
         b = self._blocks
         rows = {"mass": b[K.MASS] > 0, "water": b[K.WATER_BASE] >= 0}
@@ -661,6 +689,7 @@ class BlockModel:
         )
         return int(min(first - 1 - self.step, n_max))
 
+    @_all_or_nothing
     def remove_blocks(self, remove) -> None:
         """Take the blocks flagged in ``remove`` out of the model (they left its domain).
 
@@ -692,6 +721,7 @@ class BlockModel:
         self._blocks = np.ascontiguousarray(self._blocks[:, keep])
         self._resize_ledger()
 
+    @_all_or_nothing
     def set_positions(self, x, y) -> None:
         """Move the blocks to ``(x, y)`` now and recompute the pair forces there.
 
@@ -714,6 +744,7 @@ class BlockModel:
         self._rebuild_pairs()
         self._prime()
 
+    @_all_or_nothing
     def thin_blocks(self, which, keep) -> None:
         """Keep the share ``keep`` of the soil of the blocks flagged in ``which``.
 
@@ -779,8 +810,8 @@ class BlockModel:
         return records
 
     def _run_chunks(self, kernel, rows, end, chunk, record_every, n_rec, progress, n_steps):
+        self._check_disjoint()
         self._drop_listed_broken_bonds()
-        self._check_disjoint(rows)
         with tqdm(total=n_steps, disable=not progress, desc="block model", unit="step") as bar:
             while self.step < end:
                 target = min(end, self.step + chunk)
@@ -841,7 +872,10 @@ class BlockModel:
         zero force in the bond pass, so the pass gets the same sums, bit for bit, without
         it, and a failing slope's patch soon has most of its bonds broken. Done when more
         than :data:`DROP_BROKEN_FRACTION` of the set is such, so at most a few dozen times
-        in a run; :meth:`bonds` and :meth:`state` still give every bond made.
+        in a run; :meth:`bonds` and :meth:`state` still give every bond made. (A run that
+        stops because two blocks came closer than ``min_distance`` may name another pair,
+        and stop with other forces written, than it would with the bond kept: the contact
+        pass finds such a pair where the bond pass found it before.)
         """
         alive = self._bonds.alive
         if not np.count_nonzero(alive == K.BOND_BROKEN) > DROP_BROKEN_FRACTION * alive.size:
@@ -858,6 +892,7 @@ class BlockModel:
         rest = np.hypot(self.x[bi] - self.x[bj], self.y[bi] - self.y[bj])
         self._set_bonds(bond_tables(bi, bj, rest, np.ones(bi.size, np.uint8), self.n_blocks))
 
+    @_all_or_nothing
     def add_blocks(
         self,
         x,
@@ -959,19 +994,25 @@ class BlockModel:
         )
         self._raise_on(status)
 
-    def _check_disjoint(self, rows):
+    def _check_disjoint(self):
         """Refuse to run on arrays that share memory: the kernels are compiled ``noalias``.
 
         Every array is a copy of its own, so only arrays swapped in from outside can break
-        this (``model.x = model.y``).
+        this (``model.x = model.y``). The arrays last found disjoint are kept, so a run on the
+        same arrays (a burst after a burst) skips the check: an array's memory never moves.
+        The records of a run are fresh allocations, which overlap nothing.
         """
-        arrays = [*self._kin, *self._bonds, *self._ledger, *rows, self._blocks]
-        arrays += [self._info, self._fparams, self.surface.zones, self.surface.geometry]
+        arrays = (*self._kin, *self._bonds, *self._ledger, self._blocks, self._info)
+        arrays += (self._fparams, self.surface.zones, self.surface.geometry)
+        checked = getattr(self, "_disjoint_arrays", ())
+        if len(checked) == len(arrays) and all(map(operator.is_, arrays, checked)):
+            return
         if not disjoint(arrays):
             raise ValueError(
                 "the block arrays share memory (were x, y, vx or vy given the same array?): "
                 "each must be an array of its own"
             )
+        self._disjoint_arrays = arrays
 
     def _resize_ledger(self):
         """Fit the neighbour list to a changed number of blocks (rebuilt now)."""
