@@ -45,6 +45,23 @@ _FIELD_FOR_KEYWORD = {
     "soil__mode_total_cohesion": ("cohesion_pa", 1.0),
     "soil__saturated_hydraulic_conductivity": ("conductivity_m_per_s", _M_PER_DAY),
 }
+#: Other spellings of the declared units of the input fields (compared in lower case,
+#: without spaces); units Landlab leaves unsaid ("?"), or generic ones ("[depth unit]/[time
+#: unit]"), are taken as the declared ones.
+_UNIT_SPELLINGS = {
+    "m": ("m", "meter", "meters", "metre", "metres"),
+    "tan theta": ("tantheta", "-", "m/m", "1"),
+    "mm/hr": ("mm/hr", "mm/h", "mm/hour", "mmh-1", "mmhr-1", "mm.h-1"),
+    "kg/m3": ("kg/m3", "kg/m^3", "kg/m**3", "kgm-3", "kg.m-3"),
+    "degrees": ("degrees", "degree", "deg", "°"),
+    "Pa or kg/m-s2": ("paorkg/m-s2", "pa", "kg/m-s2", "kg/m/s2", "kg/m/s^2", "n/m2", "n/m^2"),
+    "m/day": ("m/day", "m/d", "md-1", "m/day-1", "m.d-1"),
+    "-": ("-", "1", "none"),
+}
+_UNSAID_UNITS = ("?", "", "unknown")
+#: Soil bulk densities the component takes (kg/m3): beyond them the value is another unit's
+#: (g/cm3 or t/m3 give 1-3) or not a soil's (dry peat is about 100, rock under 3,000).
+_SOIL_DENSITY_RANGE = (100.0, 5000.0)
 #: Elevations that are nodata markers of common DEM formats, not ground.
 _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
@@ -190,6 +207,12 @@ class SliderOptions:
         ):
             if getattr(self, name) < 0:
                 raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+        low, high = _SOIL_DENSITY_RANGE
+        if not low <= self.soil_density <= high:
+            raise ValueError(
+                f"soil_density must lie in [{low:g}, {high:g}] kg/m3 (a soil's bulk density, "
+                f"about 1,200-2,200; g/cm3 times 1000), got {self.soil_density!r}"
+            )
         if not 0 <= self.friction_angle_deg < 90:
             raise ValueError(
                 f"friction_angle_deg must lie in [0, 90), got {self.friction_angle_deg!r}"
@@ -738,6 +761,15 @@ class MDShallowLandslider(Component):
         self._patches: list[pt.Patch] = []
         self._n_patches_made = 0
         self._warn_if_fields_override()
+        if not math.isclose(grid.dx, grid.dy, rel_tol=1e-9):
+            warnings.warn(
+                f"MDShallowLandslider: cells of {grid.dx:g} x {grid.dy:g} m: the component "
+                "assumes square cells, and blocks along the longer side are neither bonded "
+                f"nor in contact until they come within {min(grid.dx, grid.dy):g} m / "
+                "blocks_per_cell (docs/component.md, limitations); resample to square cells",
+                UserWarning,
+                stacklevel=2,
+            )
         self._start_antecedent_water()
         self._write_factor_of_safety()
         self._write_water()
@@ -1041,7 +1073,12 @@ class MDShallowLandslider(Component):
             ),
             "rainfall__flux": (lambda v: v >= 0, "must be >= 0"),
             "soil_water_infiltration__depth": (lambda v: v >= 0, "must be >= 0"),
-            "soil__density": (lambda v: v > 0, "must be > 0"),
+            "soil__density": (
+                lambda v: (v >= _SOIL_DENSITY_RANGE[0]) & (v <= _SOIL_DENSITY_RANGE[1]),
+                "must lie in [{:g}, {:g}] kg/m3 (a soil's bulk density; g/cm3 times 1000)".format(
+                    *_SOIL_DENSITY_RANGE
+                ),
+            ),
             "soil__internal_friction_angle": (
                 lambda v: (v >= 0) & (v < 90),
                 "must lie in [0, 90) degrees",
@@ -1057,6 +1094,7 @@ class MDShallowLandslider(Component):
             if bad.any():
                 k = int(np.flatnonzero(bad)[0])
                 raise ValueError(f"{name} {rule}: value {values[k].item()!r} at node {k}")
+        self._check_units()
         self._check_mass_wasting_id()
         self._rain_m_per_s()  # where the rain is, and that it is good
         infiltration = self._field("soil_water_infiltration__depth")
@@ -1070,6 +1108,32 @@ class MDShallowLandslider(Component):
                     f"{self._infiltration_last[k].item()!r} "
                     "at the last step"
                 )
+
+    def _check_units(self):
+        """Refuse an input field whose units attribute names other units than its declared ones.
+
+        The component reads each field in its declared units (``rainfall__flux`` in mm/hr,
+        ``soil__saturated_hydraulic_conductivity`` in m/day, ...): a field added with
+        ``units="m/s"`` would be read wrong by orders of magnitude. Fields whose units are
+        left unsaid pass.
+        """
+        grid = self._grid
+        for name, info in self._info.items():
+            if "in" not in info["intent"]:
+                continue
+            for at in ("node", "grid"):
+                if name not in grid[at]:
+                    continue
+                units = str(grid.field_units(name, at=at))
+                said = units.strip().lower().replace(" ", "")
+                if said in _UNSAID_UNITS or "[" in said:
+                    continue
+                declared = info["units"]
+                if said not in _UNIT_SPELLINGS.get(declared, (declared.lower(),)):
+                    raise ValueError(
+                        f"{name} at {at} has units {units!r}, but the component reads it in "
+                        f"{declared!r}: convert its values, or add it without units"
+                    )
 
     def _output_names(self):
         return tuple(name for name, info in self._info.items() if info["intent"] == "out")
@@ -1198,14 +1262,16 @@ class MDShallowLandslider(Component):
             if values is None or name in self._warned:
                 continue
             keyword_value = getattr(self._options, keyword)
-            field_values = np.asarray(values, dtype=float)[core] * factor
-            if np.allclose(field_values, keyword_value, rtol=1e-12, atol=0.0):
+            raw = np.asarray(values, dtype=float)[core]
+            if np.allclose(raw * factor, keyword_value, rtol=1e-12, atol=0.0):
                 continue
             self._warned.add(name)
+            units = self._info[name]["units"]
+            converted = "" if factor == 1.0 else f", {raw[0] * factor:g} in the keyword's units"
             warnings.warn(
-                f"MDShallowLandslider: the grid field {name} (e.g. {field_values[0]:g} at "
-                f"node {int(core[0])}) is used instead of {keyword}={keyword_value!r}; "
-                f"remove the field to use the keyword",
+                f"MDShallowLandslider: the grid field {name} (e.g. {raw[0]:g} {units} at "
+                f"node {int(core[0])}{converted}) is used instead of "
+                f"{keyword}={keyword_value!r}; remove the field to use the keyword",
                 UserWarning,
                 stacklevel=3,
             )

@@ -75,7 +75,7 @@ BAD_FIELDS = [
     ("rainfall__flux", -3.0, ValueError, "rainfall__flux must be >= 0: value -3.0"),
     ("rainfall__flux", np.nan, ValueError, "rainfall__flux has non-finite"),
     ("soil_water_infiltration__depth", -0.1, ValueError, "infiltration__depth must be >= 0"),
-    ("soil__density", 0.0, ValueError, "soil__density must be > 0: value 0.0 at node 7"),
+    ("soil__density", 0.0, ValueError, r"soil__density must lie in \[100, 5000\] kg/m3"),
     ("soil__internal_friction_angle", 95.0, ValueError, "must lie in \\[0, 90\\) degrees"),
     ("soil__mode_total_cohesion", -1.0, ValueError, "soil__mode_total_cohesion must be >= 0"),
     ("soil__saturated_hydraulic_conductivity", 0.0, ValueError, "conductivity must be > 0"),
@@ -282,3 +282,71 @@ def test_stale_outputs_do_not_leak_into_a_run():
     assert np.isfinite(trig).any() and np.nanmin(trig) > 0.0
     for name in fresh.at_node:
         assert np.array_equal(fresh.at_node[name], reused.at_node[name], equal_nan=True), name
+
+
+@pytest.mark.parametrize(
+    ("name", "units", "at"),
+    [
+        ("rainfall__flux", "m/s", "node"),
+        ("rainfall__flux", "m/s", "grid"),
+        ("soil__saturated_hydraulic_conductivity", "m/s", "node"),
+        ("soil__density", "g/cm3", "node"),
+        ("soil__depth", "cm", "node"),
+    ],
+)
+def test_an_input_field_in_other_units_is_refused_and_the_grid_left_alone(name, units, at):
+    # the component reads each field in its declared units: m/s read as mm/hr would be off
+    # by 3.6e6; the refusal names the field, its units and the declared ones
+    grid = planar(slope_deg=10.0)
+    values = {"soil__density": 1800.0, "soil__saturated_hydraulic_conductivity": 1.0}
+    if name in grid.at_node:
+        grid.at_node.pop(name)
+    size = 1 if at == "grid" else grid.number_of_nodes
+    grid.add_field(name, np.full(size, values.get(name, 1.0)), at=at, units=units)
+    before = snapshot(grid)
+    declared = MDShallowLandslider._info[name]["units"]
+    with pytest.raises(ValueError, match=rf"{name} at {at} has units '{units}'.*'{declared}'"):
+        MDShallowLandslider(grid)
+    assert_unchanged(before, grid)
+
+
+@pytest.mark.parametrize(
+    ("name", "units"),
+    [("rainfall__flux", "mm/h"), ("rainfall__flux", "?"), ("topographic__slope", "m/m"),
+     ("soil__mode_total_cohesion", "Pa"), ("rainfall__flux", "[depth unit]/[time unit]")],
+)  # fmt: skip
+def test_input_fields_in_the_declared_units_or_unsaid_are_taken(name, units):
+    grid = planar(slope_deg=10.0)
+    if name in grid.at_node:
+        grid.at_node.pop(name)
+    grid.add_zeros(name, at="node", units=units)
+    MDShallowLandslider(grid)
+
+
+@pytest.mark.parametrize("where", ["field", "keyword"])
+def test_a_soil_density_in_g_per_cm3_is_refused(where):
+    grid = planar(slope_deg=10.0)
+    kwargs = {}
+    if where == "field":
+        grid.add_full("soil__density", 1.8, at="node")
+    else:
+        kwargs["soil_density"] = 1.8
+    before = snapshot(grid)
+    with pytest.raises(ValueError, match=r"soil_?_?density.*\[100, 5000\] kg/m3.*1.8"):
+        MDShallowLandslider(grid, **kwargs)
+    assert_unchanged(before, grid)
+
+
+def test_non_square_cells_are_warned_of():
+    grid = RasterModelGrid((6, 6), xy_spacing=(10.0, 5.0))
+    grid.add_field("topographic__elevation", 0.1 * grid.x_of_node, at="node")
+    grid.add_full("soil__depth", 1.0, at="node")
+    with pytest.warns(UserWarning, match="cells of 10 x 5 m: the component assumes square"):
+        MDShallowLandslider(grid)
+
+
+def test_a_field_replacing_a_keyword_is_quoted_in_its_own_units():
+    grid = planar(slope_deg=10.0)
+    grid.add_full("soil__saturated_hydraulic_conductivity", 1e-5, at="node")
+    with pytest.warns(UserWarning, match=r"1e-05 m/day at node \d+, 1\.15741e-10 in the keyword"):
+        MDShallowLandslider(grid)

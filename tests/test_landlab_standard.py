@@ -23,7 +23,8 @@ def test_component_info_unit_agnostic():
 
 #: Inputs for which zero is not a valid value: the constructor refuses them, as Landlab's own
 #: check skips components that cannot be built on all-zero inputs; these get ones instead.
-NONZERO_INPUTS = {"soil__density", "soil__saturated_hydraulic_conductivity"}
+#: Inputs whose zeros the component refuses, with a value it takes.
+NONZERO_INPUTS = {"soil__density": 1800.0, "soil__saturated_hydraulic_conductivity": 1.0}
 
 
 def test_component_output_fields():
@@ -31,8 +32,8 @@ def test_component_output_fields():
     for name, meta in Comp._info.items():
         if meta["intent"].startswith("in"):
             at = meta["mapping"]
-            fill = np.ones if name in NONZERO_INPUTS else np.zeros
-            grid.add_field(name, fill(grid.size(at), dtype=meta["dtype"]), at=at)
+            fill = NONZERO_INPUTS.get(name, 0)
+            grid.add_field(name, np.full(grid.size(at), fill, dtype=meta["dtype"]), at=at)
     Comp(grid)
     for name, meta in Comp._info.items():
         if meta["intent"].endswith("out") and not meta["optional"]:
