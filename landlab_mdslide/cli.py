@@ -19,6 +19,9 @@ import numpy as np
 
 #: Seconds to wait for a ``--scheduler`` to answer (Dask's own default is 30).
 CONNECT_TIMEOUT_S = 5
+#: ``mdslide run --soil-min-depth``: the soil thins between these slopes (degrees), as in
+#: ``benchmarks/bench_terrain.py``'s storm on the Mt. St. Helens DEM.
+THIN_FROM_DEG, THIN_TO_DEG = 20.0, 45.0
 
 #: ``host:port`` or ``tcp://host:port`` (also tls, ucx, ws, wss; ``[::1]`` for IPv6 hosts).
 _ADDRESS = re.compile(r"(?:(?:tcp|tls|ucx|wss?)://)?(?:\[[0-9A-Fa-f:.]+\]|[\w.-]+):(\d{1,5})")
@@ -152,9 +155,13 @@ def _run(args) -> int:
     from . import jobs
     from .synthetic import hollowed_hillslope
 
+    if args.soil_min_depth is not None and not args.dem:
+        raise ValueError("--soil-min-depth thins the soil of a --dem; give one")
     if args.dem:
         depth_m = 1.0 if args.soil_depth is None else args.soil_depth
         grid = jobs.load_dem(args.dem, soil_depth_m=depth_m)  # bad file: ValueError
+        if args.soil_min_depth is not None:
+            _thin_soil(grid, depth_m, args.soil_min_depth)
     else:
         grid = hollowed_hillslope()
         if args.soil_depth is not None:
@@ -171,6 +178,22 @@ def _run(args) -> int:
     )
     print("\n".join(jobs.write_outputs(grid, slider, fields, args.out)))
     return 0
+
+
+def _thin_soil(grid, depth_max_m, depth_min_m):
+    """Thin a loaded DEM's soil with slope (``--soil-min-depth``); nodata nodes keep none."""
+    from .terrain import surface_gradient, thinned_soil_depth, valid_nodes
+
+    if depth_min_m > depth_max_m:
+        raise ValueError(
+            f"--soil-min-depth ({depth_min_m:g} m) must not exceed the soil depth "
+            f"({depth_max_m:g} m)"
+        )
+    valid = valid_nodes(grid)
+    z = grid.at_node["topographic__elevation"]
+    slope = np.hypot(*surface_gradient(grid.shape, grid.dx, grid.dy, z, valid))
+    thinned = thinned_soil_depth(slope, depth_max_m, depth_min_m, THIN_FROM_DEG, THIN_TO_DEG)
+    grid.at_node["soil__depth"][:] = np.where(valid, thinned, 0.0)
 
 
 def _with_client(args, job):
@@ -307,6 +330,14 @@ def _add_run(sub):
         default=None,
         help="uniform soil depth in m, 0 allowed (default: the hillslope's own, 1 m on a DEM)",
     )
+    run.add_argument(
+        "--soil-min-depth",
+        type=_amount,
+        default=None,
+        help="with --dem: thin the soil linearly in tan(slope), from the soil depth up to "
+        f"{THIN_FROM_DEG:g} degrees to this depth in m at {THIN_TO_DEG:g} degrees and "
+        "steeper (Saulnier et al. 1997, terrain.thinned_soil_depth; default: no thinning)",
+    )
     run.add_argument("--rain", type=_amount, default=25.0, help="rain rate, mm/h (default 25)")
     run.add_argument("--hours", type=_positive, default=8, help="storm duration, h (default 8)")
     run.add_argument("--dry-hours", type=_count, default=2, help="dry hours after (default 2)")
@@ -317,7 +348,12 @@ def _add_run(sub):
         help="the soil starts wet with the steady state of this recharge, "
         "mm/day (default 0.15, a wet season)",
     )
-    run.add_argument("--out", type=_folder, default="mdslide_output", help="output folder")
+    run.add_argument(
+        "--out",
+        type=_folder,
+        default="mdslide_output",
+        help="output folder (default mdslide_output)",
+    )
     run.set_defaults(func=_run, parser=run)
 
 

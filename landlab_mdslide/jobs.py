@@ -178,10 +178,12 @@ def summarise(grid, slider, fields):
         rank = 100.0 * float(np.mean(area[grid.core_nodes] < area[node]))
         # the soil water of a step's end holds through it: a trigger is dated to the step
         step = " (the hour that starts then)" if slider.options.hydrology == "topmodel" else ""
+        together = int(np.count_nonzero(trig == trig[node]))
         first = (
             f"first trigger: {trig[node] / 3600.0:.2f} h{step} at x = "
             f"{grid.x_of_node[node]:.0f} m, y = {grid.y_of_node[node]:.0f} m, drainage area "
-            f"{area[node]:.0f} m2 (more than {rank:.0f} % of the core nodes)"
+            f"{area[node]:.0f} m2 (larger than at {rank:.0f} % of the core nodes)"
+            + ("" if together == 1 else f", one of {together} nodes that triggered then")
         )
     else:
         first = "first trigger: none"

@@ -1,5 +1,7 @@
 """User errors of ``mdslide``: one line on stderr, exit status 2, no traceback, no output."""
 
+import math
+
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
@@ -114,6 +116,8 @@ def test_paper_refuses_bad_numbers(tmp_path, capsys, argv, words):
         (["--antecedent-recharge", "-1"], ["--antecedent-recharge", "must be >= 0"]),
         (["--soil-depth", "-0.5"], ["--soil-depth", "must be >= 0", "got -0.5"]),
         (["--soil-depth", "inf"], ["--soil-depth", "got inf"]),
+        (["--soil-min-depth", "-1"], ["--soil-min-depth", "must be >= 0"]),
+        (["--soil-min-depth", "0.3"], ["--soil-min-depth thins the soil of a --dem"]),
     ],
 )
 def test_run_refuses_bad_numbers(tmp_path, capsys, argv, words):
@@ -223,3 +227,28 @@ def test_usage_errors_are_one_line_too(capsys):
 def test_help_still_exits_0(capsys):
     assert cli.main(["paper", "--help"]) == 0
     assert "--record-every" in capsys.readouterr().out
+
+
+def test_soil_min_depth_thins_a_dem_with_slope(tmp_path, storm_grid):
+    # Saulnier et al. (1997): linear in tan(slope), from the soil depth at 20 degrees to the
+    # minimum at 45; a 35-degree plane lies in between, nodata nodes get none
+    tan = math.tan(math.radians(35.0))
+    grid = RasterModelGrid((6, 5), xy_spacing=10.0)
+    grid.add_field("topographic__elevation", 400.0 - tan * grid.y_of_node, at="node")
+    dem = write_dem(tmp_path, esri_ascii.dump(grid, name="topographic__elevation"))
+    argv = ["run", "--dem", str(dem), "--soil-depth", "1.2", "--soil-min-depth", "0.3"]
+    with pytest.raises(Stop):
+        cli.main([*argv, "--out", str(tmp_path / "o")])
+    (seen,) = storm_grid
+    lo, hi = math.tan(math.radians(20.0)), math.tan(math.radians(45.0))
+    expected = 1.2 - 0.9 * (tan - lo) / (hi - lo)
+    depth = seen.at_node["soil__depth"][seen.core_nodes]
+    np.testing.assert_allclose(depth, expected, rtol=1e-9)
+
+
+def test_soil_min_depth_above_the_soil_depth_is_a_user_error(tmp_path, capsys):
+    grid = RasterModelGrid((6, 5), xy_spacing=10.0)
+    grid.add_field("topographic__elevation", 400.0 - 0.7 * grid.y_of_node, at="node")
+    dem = write_dem(tmp_path, esri_ascii.dump(grid, name="topographic__elevation"))
+    argv = ["run", "--dem", str(dem), "--soil-depth", "0.5", "--soil-min-depth", "0.8"]
+    user_error(capsys, [*argv, "--out", str(tmp_path / "o")], "--soil-min-depth (0.8 m)", "0.5 m")
