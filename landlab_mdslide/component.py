@@ -1374,8 +1374,12 @@ class MDShallowLandslider(Component):
             recharge, routing.drainage_area, grid.dx, conductivity * depth, slope
         )
         capacity = o.porosity * depth
-        u = np.minimum(recharge * sw.drainage_time_s(depth, o.porosity, conductivity), capacity)
-        s = np.minimum(wetness * capacity, capacity - u)
+        # the water table first, the unsaturated water in the pore space above it, as in a
+        # step (sw.drain): a node the recharge saturates has its table at the surface
+        s = np.minimum(wetness * capacity, capacity)
+        u = np.minimum(
+            recharge * sw.drainage_time_s(depth, o.porosity, conductivity), capacity - s
+        )
         self._unsaturated_m = np.where(routing.core, u, 0.0)
         self._saturated_m = np.where(routing.core, s, 0.0)
         self._water_m = self._unsaturated_m + self._saturated_m
@@ -1566,6 +1570,20 @@ class MDShallowLandslider(Component):
                 "landlab_mdslide.terrain.thinned_soil_depth), release='sources' to release "
                 "only the mapped sources, or soil depth from a soil model (e.g. Landlab's "
                 "DepthDependentDiffuser with ExponentialWeatherer).",
+                UserWarning,
+                stacklevel=3,
+            )
+        wet = self._grid.at_node["landslide__factor_of_safety"] < 1.0
+        count = int((wet & ~dry & soil).sum())  # stable dry, not with the water they start with
+        if count and count >= DRY_UNSTABLE_WARNING_FRACTION * max(int(soil.sum()), 1):
+            warnings.warn(
+                f"MDShallowLandslider: {count} of {int(soil.sum())} soil-covered core nodes "
+                "that hold when dry are unstable with the water they start with "
+                f"(antecedent_recharge_mm_per_day={self._options.antecedent_recharge_mm_per_day!r}"
+                f", hydrology={self._options.hydrology!r}): they fail at the first step, "
+                "before any rain of the run. Remedies: a drier start (a lower "
+                "antecedent_recharge_mm_per_day), thinner soil where the water converges, or a "
+                "higher soil__saturated_hydraulic_conductivity.",
                 UserWarning,
                 stacklevel=3,
             )

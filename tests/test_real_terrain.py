@@ -79,6 +79,15 @@ def test_dry_unstable_inputs_warn_once_with_the_remedies():
         MDShallowLandslider(plane((6, 6), 30.0, depth=1.0))
 
 
+def test_a_start_too_wet_to_hold_warns_with_the_remedies():
+    # stable dry, unstable with the antecedent water table: they fail before any rain
+    with pytest.warns(UserWarning, match=r"16 of 16 .* hold when dry are unstable with the wat"):
+        MDShallowLandslider(plane((6, 6), 30.0, depth=1.0), antecedent_recharge_mm_per_day=200.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        MDShallowLandslider(plane((6, 6), 30.0, depth=1.0), antecedent_recharge_mm_per_day=0.15)
+
+
 def test_seed_is_deprecated():
     with pytest.warns(FutureWarning, match="seed"):
         MDShallowLandslider(plane((5, 5), 20.0), seed=3)

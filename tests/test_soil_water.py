@@ -195,6 +195,21 @@ def test_the_water_table_weighs_on_the_fs_as_the_closed_form():
     assert np.allclose(at["landslide__factor_of_safety"][core], fs, rtol=1e-12)
 
 
+def test_a_wetter_start_never_raises_the_factor_of_safety():
+    # the antecedent steady state fills the water table first, as a step does: a recharge
+    # that saturates the soil puts its table at the surface (it used to fill the unsaturated
+    # store first, so a wetter start left less pore pressure and a higher FS)
+    fs, tables = [], []
+    for recharge in (0.15, 50.0, 200.0, 1000.0, 5000.0):
+        grid = planar(slope_deg=30.0)
+        MDShallowLandslider(grid, antecedent_recharge_mm_per_day=recharge)
+        core = grid.core_nodes
+        fs.append(grid.at_node["landslide__factor_of_safety"][core].min())
+        tables.append(grid.at_node["soil__relative_wetness"][core].min())
+    assert all(b <= a for a, b in zip(fs, fs[1:], strict=False)), fs
+    assert tables[-1] == pytest.approx(1.0)  # saturated: the table at the surface
+
+
 def test_erosion_and_deposition_are_per_step_totals_are_cumulative():
     grid = planar(shape=(10, 6), slope_deg=38.0)
     grid.add_full("rainfall__flux", 40.0, at="node")
