@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import difflib
 import math
 import warnings
 from dataclasses import asdict, dataclass
@@ -888,6 +889,7 @@ class MDShallowLandslider(Component):
         saved = self._save_step_state()
         try:
             self._warn_if_fields_override()
+            self._warn_if_no_water()
             self._step(dt)
         except BaseException:
             self._restore_step_state(saved)
@@ -1275,6 +1277,32 @@ class MDShallowLandslider(Component):
                 UserWarning,
                 stacklevel=3,
             )
+
+    def _warn_if_no_water(self):
+        """Warn once when no field brings water in and failures are to come from water.
+
+        Without ``rainfall__flux`` (at node or grid) and ``soil_water_infiltration__depth`` the
+        soil only drains: a dry run may be meant (``release="sources"`` needs no water), but a
+        rain field added under another name, or later, is a common slip; fields whose names
+        are close to the two are named.
+        """
+        grid = self._grid
+        if "no water" in self._warned or self._options.release == "sources":
+            return
+        names = ("rainfall__flux", "soil_water_infiltration__depth")
+        if "rainfall__flux" in grid.at_grid or any(name in grid.at_node for name in names):
+            return
+        self._warned.add("no water")
+        present = [*grid.at_node.keys(), *grid.at_grid.keys()]
+        alike = sorted({m for n in names for m in difflib.get_close_matches(n, present, 3, 0.75)})
+        hint = f" (the grid has {', '.join(alike)}: misspelt?)" if alike else ""
+        warnings.warn(
+            "MDShallowLandslider: no rainfall__flux (at node or grid) and no "
+            f"soil_water_infiltration__depth on the grid{hint}: no water enters the soil, "
+            "which only drains, in this step and until one is added",
+            UserWarning,
+            stacklevel=3,
+        )
 
     def _infiltration_now(self):
         infiltration = self._field("soil_water_infiltration__depth")

@@ -7,6 +7,7 @@ the component's initial values, whatever they held.
 """
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -350,3 +351,16 @@ def test_a_field_replacing_a_keyword_is_quoted_in_its_own_units():
     grid.add_full("soil__saturated_hydraulic_conductivity", 1e-5, at="node")
     with pytest.warns(UserWarning, match=r"1e-05 m/day at node \d+, 1\.15741e-10 in the keyword"):
         MDShallowLandslider(grid)
+
+
+def test_a_run_with_no_water_field_warns_once_and_names_a_look_alike():
+    grid = planar(slope_deg=10.0)
+    grid.add_field("rainfall_flux", grid.at_node.pop("rainfall__flux"), at="node")  # misspelt
+    slider = MDShallowLandslider(grid)
+    with pytest.warns(UserWarning, match=r"the grid has rainfall_flux: misspelt\?\): no water"):
+        slider.run_one_step(60.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        slider.run_one_step(60.0)  # once
+        sources_only = sources()
+        MDShallowLandslider(sources_only, release="sources").run_one_step(10.0)

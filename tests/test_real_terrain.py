@@ -70,6 +70,7 @@ def test_release_modes(release, sources_fail, screen_fails):
 
 def test_dry_unstable_inputs_warn_once_with_the_remedies():
     grid = plane((6, 6), 45.0, depth=2.0)
+    grid.add_zeros("rainfall__flux", at="node")  # a dry step, said to be meant
     with pytest.warns(UserWarning, match=r"16 of 16 soil-covered core nodes.*release='sources'"):
         slider = MDShallowLandslider(grid, cohesion_pa=0.0)
     with warnings.catch_warnings():

@@ -292,6 +292,7 @@ def test_depth_dependent_diffuser_loop_without_the_surface_warns_and_makes_soil(
 
 def test_a_field_that_overrides_a_keyword_is_said_once():
     grid = planar()
+    grid.add_zeros("rainfall__flux", at="node")  # a dry step, said to be meant
     grid.add_zeros("soil__mode_total_cohesion", at="node")  # LandslideProbability-style
     with pytest.warns(UserWarning, match="soil__mode_total_cohesion.*cohesion_pa=20000"):
         slider = MDShallowLandslider(grid, cohesion_pa=20000.0)
