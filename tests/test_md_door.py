@@ -148,8 +148,7 @@ def test_a_refused_add_blocks_changes_nothing():
     after = model.state()
     assert (model.n_blocks, model.n_bonds) == (8, 16)
     for name in before.data_vars:
-        if name != "nbr_j":  # its unused tail is scratch
-            np.testing.assert_array_equal(after[name].values, before[name].values, name)
+        np.testing.assert_array_equal(after[name].values, before[name].values, name)
     np.testing.assert_array_equal(
         model.run(20).x.values, BlockModel.from_state(before).run(20).x.values
     )

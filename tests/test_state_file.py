@@ -355,3 +355,19 @@ def test_every_kinematic_and_ledger_array_is_saved_and_follows_the_blocks():
     resumed = BlockModel.from_state(model.state())
     a, b = model.run(50).x.values, resumed.run(50).x.values
     np.testing.assert_array_equal(a, b)
+
+
+def test_two_runs_of_one_seed_save_the_same_bytes():
+    # a saved state holds only the filled part of the neighbour list, not its scratch tail
+    from landlab_mdslide.md import PAPER, BlockModel
+
+    states = []
+    for _ in range(2):
+        model = BlockModel.lattice(12, 6, PAPER, seed=4)
+        model.run(400, record_every=400)
+        states.append(model.state())
+    for name in states[0].data_vars:
+        a, b = states[0][name].values, states[1][name].values
+        assert a.dtype == b.dtype and a.shape == b.shape, name
+        assert a.tobytes() == b.tobytes(), name
+    assert states[0]["nbr_j"].size == int(states[0]["nlist"].values[0])

@@ -478,9 +478,8 @@ class BlockModel:
         True
         """
         data = {name: (("block",), a.copy()) for name, a in self._kin._asdict().items()}
-        data.update(
-            {name: (_own_dim(name), a.copy()) for name, a in self._ledger._asdict().items()}
-        )
+        ledger = self._ledger._replace(nbr_j=self._ledger.nbr_j[: int(self._ledger.nlist[0])])
+        data.update({name: (_own_dim(name), a.copy()) for name, a in ledger._asdict().items()})
         data["blocks"] = (("block_prop", "block"), self._blocks.copy())
         data["fparams"] = (_own_dim("fparams"), self._fparams.copy())
         bond_arrays = (*self.bonds()[:3], self._bond_record().alive.copy())  # flags as they are
