@@ -368,6 +368,24 @@ def case_sources(data):
     observed = (dod != -9999) & np.isfinite(dod)
     row["observed_changed_cells_0p5m"] = int((np.abs(dod[observed]) > 0.5).sum())
     row["observed_valid_cells"] = int(observed.sum())
+    # where the deposit lies against the observed one (context only, nothing calibrated)
+    laid = grid.at_node["landslide__cumulative_deposition"]
+    seen = observed & (dod > 0.5)
+    row["deposit_cells_1cm"] = int(deposit.sum())
+    row["deposit_cells_on_observed_deposit"] = int((deposit & seen).sum())
+    if deposit.any() and seen.any():
+        x, y = grid.x_of_node, grid.y_of_node
+        row["deposit_centre_to_observed_m"] = float(
+            np.hypot(
+                (x * laid).sum() / laid.sum() - x[seen].mean(),
+                (y * laid).sum() / laid.sum() - y[seen].mean(),
+            )
+        )
+    depth_file = data / "landslide_depth.asc"
+    if depth_file.exists():  # the mapped source's depth (negative: lowering)
+        depth = _read_asc(depth_file)
+        mapped = source & (depth != -9999)
+        row["mapped_source_m3"] = float(-depth[mapped].sum() * grid.dx * grid.dy)
     return row
 
 
@@ -381,19 +399,11 @@ def _storm_steps(rain_mm_per_hr, hours):
 def case_storm(data):
     """(b) 6 h of 20 mm/h, release="unstable", soil thinned on steep slopes."""
     from landlab_mdslide.jobs import load_dem
-    from landlab_mdslide.terrain import surface_gradient, thinned_soil_depth, valid_nodes
+    from landlab_mdslide.terrain import thin_grid_soil
 
     def build():
         grid = load_dem(data / "pre_runout_DEM.asc", soil_depth_m=1.2)
-        valid = valid_nodes(grid)
-        slope = np.hypot(
-            *surface_gradient(
-                grid.shape, grid.dx, grid.dy, grid.at_node["topographic__elevation"], valid
-            )
-        )
-        grid.at_node["soil__depth"][:] = np.where(
-            valid, thinned_soil_depth(slope, **HELENS_SOIL), 0.0
-        )
+        thin_grid_soil(grid, **HELENS_SOIL)
         grid.add_zeros("rainfall__flux", at="node")
         return grid
 
@@ -553,6 +563,13 @@ def print_row(row):
             f"{_fmt(row['travel_angle_deg'], '.1f')} deg); observed DoD: "
             f"{row['observed_changed_cells_0p5m']} of {row['observed_valid_cells']} cells "
             "changed > 0.5 m (context only, nothing calibrated)",
+            flush=True,
+        )
+        print(
+            f"  deposit: {row['deposit_cells_on_observed_deposit']} of its "
+            f"{row['deposit_cells_1cm']} cells > 1 cm on observed deposit > 0.5 m; its centre "
+            f"{_fmt(row.get('deposit_centre_to_observed_m'), '.0f')} m from the observed "
+            f"deposit's; mapped source {_fmt(row.get('mapped_source_m3'), '.0f')} m3",
             flush=True,
         )
     else:

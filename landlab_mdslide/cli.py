@@ -182,18 +182,14 @@ def _run(args) -> int:
 
 def _thin_soil(grid, depth_max_m, depth_min_m):
     """Thin a loaded DEM's soil with slope (``--soil-min-depth``); nodata nodes keep none."""
-    from .terrain import surface_gradient, thinned_soil_depth, valid_nodes
+    from .terrain import thin_grid_soil
 
-    if depth_min_m > depth_max_m:
+    if depth_min_m > depth_max_m:  # said in the options' words (thin_grid_soil checks too)
         raise ValueError(
             f"--soil-min-depth ({depth_min_m:g} m) must not exceed the soil depth "
             f"({depth_max_m:g} m)"
         )
-    valid = valid_nodes(grid)
-    z = grid.at_node["topographic__elevation"]
-    slope = np.hypot(*surface_gradient(grid.shape, grid.dx, grid.dy, z, valid))
-    thinned = thinned_soil_depth(slope, depth_max_m, depth_min_m, THIN_FROM_DEG, THIN_TO_DEG)
-    grid.at_node["soil__depth"][:] = np.where(valid, thinned, 0.0)
+    thin_grid_soil(grid, depth_max_m, depth_min_m, THIN_FROM_DEG, THIN_TO_DEG)
 
 
 def _with_client(args, job):

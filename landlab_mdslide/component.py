@@ -90,7 +90,8 @@ PROGRESS_MIN_S = 5.0
 #: values of an earlier run or of another component): trigger time NaN (never), every other
 #: output 0 / False. The factor of safety and the soil water are then computed.
 _OUTPUT_START = {"landslide__trigger_time": np.nan}
-#: Share of the soil-covered core nodes that, unstable with no water at all, draws a warning.
+#: Share of the soil-covered core nodes that, unstable with no water at all (or holding dry,
+#: not with the water they start with), draws a warning.
 DRY_UNSTABLE_WARNING_FRACTION = 0.01
 #: A patch whose fastest block stays below this many sticking speeds for ``REST_TIME_S`` of
 #: model time is at rest: a pile of blocks jammed by stiff contacts jitters at about the
@@ -774,7 +775,7 @@ class MDShallowLandslider(Component):
         self._start_antecedent_water()
         self._write_factor_of_safety()
         self._write_water()
-        self._warn_if_dry_unstable()
+        self._warn_if_unstable_at_start()
 
     # ----------------------------------------------------------- properties
 
@@ -1580,7 +1581,8 @@ class MDShallowLandslider(Component):
         fs = self._fs(self._water_m, self._grid.at_node["soil__depth"])
         self._grid.at_node["landslide__factor_of_safety"][:] = fs
 
-    def _warn_if_dry_unstable(self):
+    def _warn_if_unstable_at_start(self):
+        """Warn of nodes that fail at the first step: unstable dry, or with their start water."""
         if self._options.release == "sources":
             return
         depth = self._grid.at_node["soil__depth"]

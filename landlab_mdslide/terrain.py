@@ -220,6 +220,30 @@ def thinned_soil_depth(slope_tan, depth_max_m, depth_min_m, slope_min_deg, slope
     return depth[()]
 
 
+def thin_grid_soil(grid, depth_max_m, depth_min_m, slope_min_deg, slope_max_deg):
+    """Set a DEM grid's ``soil__depth`` to :func:`thinned_soil_depth` of its surface slope.
+
+    The slope is that of :func:`surface_gradient` over the :func:`valid_nodes`; other nodes
+    (closed, nodata) get no soil. The grid must hold ``topographic__elevation`` and
+    ``soil__depth`` (e.g. from :func:`landlab_mdslide.jobs.load_dem`).
+
+    Examples
+    --------
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0)
+    >>> _ = grid.add_field("topographic__elevation", 0.5 * grid.x_of_node, at="node")
+    >>> _ = grid.add_ones("soil__depth", at="node")
+    >>> thin_grid_soil(grid, 1.2, 0.3, 20.0, 45.0)  # tan 0.5: 26.6 degrees
+    >>> float(grid.at_node["soil__depth"][5].round(3))
+    1.008
+    """
+    valid = valid_nodes(grid)
+    z = grid.at_node["topographic__elevation"]
+    slope = np.hypot(*surface_gradient(grid.shape, grid.dx, grid.dy, z, valid))
+    depth = thinned_soil_depth(slope, depth_max_m, depth_min_m, slope_min_deg, slope_max_deg)
+    grid.at_node["soil__depth"][:] = np.where(valid, depth, 0.0)
+
+
 def _check_thinning(depth_max_m, depth_min_m, slope_min_deg, slope_max_deg):
     """Validate :func:`thinned_soil_depth`'s parameters; return the two bound tangents."""
     values = {

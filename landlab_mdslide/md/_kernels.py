@@ -118,6 +118,9 @@ MU_S, MU_SLOW, MU_D, MU_DLOW, COHESION, G_X, G_Y, G_NORMAL, WALL = (
         "wall",
     )
 )
+#: Values of the surface's ``wall`` layer: a wall zone stops blocks, an outlet takes them off
+#: the grid (:data:`landlab_mdslide.coupling.WALL`, :data:`~landlab_mdslide.coupling.OUTLET`)
+WALL_ZONE, OUTLET_ZONE = 1.0, 2.0
 # geom slots
 G_MODE, G_A0, G_AX, G_AY, G_B0, G_BX, G_BY, G_OFF_X, G_OFF_Y, G_BOUNDED = range(10)
 
@@ -198,7 +201,7 @@ def _zone_of(i, x, y, geom, surf):
 @njit(cache=True, inline="always", error_model="numpy")
 def _is_wall(x, y, surf, geom):
     ix, iy = _zone(x, y, geom, surf.shape[0], surf.shape[1])
-    return surf[ix, iy, WALL] == 1.0
+    return surf[ix, iy, WALL] == WALL_ZONE
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
@@ -364,7 +367,7 @@ def _walls_near(surf, geom, reach):
     near = np.zeros((nsx, nsy), np.uint8)
     for ix in range(nsx):
         for iy in range(nsy):
-            if surf[ix, iy, WALL] == 1.0:
+            if surf[ix, iy, WALL] == WALL_ZONE:
                 near[max(ix - 1, 0) : ix + 2, max(iy - 1, 0) : iy + 2] = 1
     return near
 
@@ -1026,7 +1029,7 @@ def _forces_and_update_chunk(
         zone = _zone_of(i, x, y, geom, surf)
         if not moving[i] and _surely_stable(i, w, zone, fx, fy, blocks, surf):
             continue  # stays static; its a and a_fric are set when it triggers
-        if walls and surf[zone[0], zone[1], WALL] == 2.0:
+        if walls and surf[zone[0], zone[1], WALL] == OUTLET_ZONE:
             if moving[i]:  # an outlet: the block has left the grid, it stops for good
                 vx[i] = 0.0
                 vy[i] = 0.0

@@ -94,10 +94,11 @@ def join_blocks(first: Kinematics, second: Kinematics) -> Kinematics:
 
 
 class Bonds(NamedTuple):
-    """The bonds made at construction, with ``i < j``, sorted by ``(i, j)``.
+    """Bonds with ``i < j``, sorted by ``(i, j)``, built by :func:`bond_tables`.
 
-    Built by :func:`bond_tables`; a lattice has a handful of rest
-    lengths, like LAMMPS's bond types, so each bond holds an index into their table.
+    A model holds two: its record of every bond made, and the kernels' set (the record less
+    the bonds broken and listed as contacts). A lattice has a handful of rest lengths, like
+    LAMMPS's bond types, so each bond holds an index into their table.
     """
 
     #: int32: the bond's lower and higher block.

@@ -974,9 +974,8 @@ class BlockModel:
         )
         self._kin = join_blocks(self._kin, new_kinematics(x, y, vx, vy, flags, trig_step))
         self._blocks = np.ascontiguousarray(np.concatenate([self._blocks, props], axis=1))
-        self._resize_ledger()
+        self._resize_ledger()  # the list rebuilt for the new blocks
         self._check_stability()
-        self._rebuild_pairs()
         self._prime()
 
     def _prime(self):
