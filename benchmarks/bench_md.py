@@ -39,17 +39,8 @@ import time
 import numpy as np
 
 from landlab_mdslide.md import PAPER, BlockModel
+from landlab_mdslide.md.parameters import SLIDING
 
-SLIDING = PAPER.replace(
-    mu_s=0.5,
-    mu_slow=0.5,
-    mu_d=0.56,
-    mu_dlow=0.55,
-    friction_sd=0.005,
-    cohesion_mean=0.0,
-    cohesion_sd=0.0,
-    viscosity=0.01,
-)
 STATIC = PAPER.replace(water_per_step=0.0)
 #: The sliding blocks' driving force per unit mass once wet (a few steps in): gravity minus
 #: dynamic friction, ``g (sin alpha - mu_dlow cos alpha)``; LAMMPS gets it as ``addforce``.

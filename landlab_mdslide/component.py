@@ -63,6 +63,14 @@ _UNSAID_UNITS = ("?", "", "unknown")
 #: Soil bulk densities the component takes (kg/m3): beyond them the value is another unit's
 #: (g/cm3 or t/m3 give 1-3) or not a soil's (dry peat is about 100, rock under 3,000).
 _SOIL_DENSITY_RANGE = (100.0, 5000.0)
+#: Largest values that look like another unit's when no core node has more: a friction angle
+#: of at most pi/2 degrees (radians; soils have 15-50 degrees) and a cohesion of at most 100
+#: Pa (kPa; root and soil cohesions are 0 or 0.5-20 kPa, Schmidt et al. 2001).
+#: field -> (that value, the units it is read in, the other units, their factor to these).
+_LOOKS_LIKE_OTHER_UNITS = {
+    "soil__internal_friction_angle": (math.pi / 2, "degrees", "radians", math.degrees(1.0)),
+    "soil__mode_total_cohesion": (100.0, "Pa", "kPa", 1000.0),
+}
 #: Elevations that are nodata markers of common DEM formats, not ground.
 _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
@@ -763,6 +771,7 @@ class MDShallowLandslider(Component):
         self._patches: list[pt.Patch] = []
         self._n_patches_made = 0
         self._warn_if_fields_override()
+        self._warn_if_units_look_wrong()
         if not math.isclose(grid.dx, grid.dy, rel_tol=1e-9):
             warnings.warn(
                 f"MDShallowLandslider: cells of {grid.dx:g} x {grid.dy:g} m: the component "
@@ -1275,6 +1284,31 @@ class MDShallowLandslider(Component):
                 f"MDShallowLandslider: the grid field {name} (e.g. {raw[0]:g} {units} at "
                 f"node {int(core[0])}{converted}) is used instead of "
                 f"{keyword}={keyword_value!r}; remove the field to use the keyword",
+                UserWarning,
+                stacklevel=3,
+            )
+
+    def _warn_if_units_look_wrong(self):
+        """Warn of a friction angle or cohesion whose values look like radians or kPa.
+
+        Both pass the checks of valid values (any angle in [0, 90) degrees, any cohesion >= 0),
+        but a friction angle below pi/2 degrees at every core node is no soil's, and neither
+        is a cohesion of 0-100 Pa that is not 0 everywhere (:data:`_LOOKS_LIKE_OTHER_UNITS`).
+        """
+        core = self._grid.core_nodes
+        for name, (largest, units, other, factor) in _LOOKS_LIKE_OTHER_UNITS.items():
+            keyword = _FIELD_FOR_KEYWORD[name][0]
+            values = self._node_param(name, getattr(self._options, keyword))[core]
+            high = float(values.max(initial=0.0))
+            if not 0.0 < high <= largest:
+                continue
+            if name in self._grid.at_node:
+                said = f"the grid field {name} is at most {high:g} at every core node"
+            else:
+                said = f"{keyword}={high:g}"
+            warnings.warn(
+                f"MDShallowLandslider: {said}, which looks like {other}; it is read in "
+                f"{units}: {high:g} {other} would be {high * factor:.4g} {units}",
                 UserWarning,
                 stacklevel=3,
             )

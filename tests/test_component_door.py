@@ -338,6 +338,36 @@ def test_a_soil_density_in_g_per_cm3_is_refused(where):
     assert_unchanged(before, grid)
 
 
+@pytest.mark.parametrize(
+    "name, keyword, value, said",
+    [
+        ("soil__internal_friction_angle", "friction_angle_deg", 0.6, "0.6 radians would be 34.38"),
+        ("soil__mode_total_cohesion", "cohesion_pa", 5.0, "5 kPa would be 5000 Pa"),
+    ],
+)
+@pytest.mark.parametrize("where", ["field", "keyword"])
+def test_a_friction_angle_in_radians_or_a_cohesion_in_kpa_is_warned_of(
+    where, name, keyword, value, said
+):
+    grid = planar(slope_deg=10.0)
+    kwargs = {}
+    if where == "field":
+        grid.add_full(name, value, at="node")
+    else:
+        kwargs[keyword] = value
+    with pytest.warns(UserWarning, match=f"looks like .*{said}"):
+        MDShallowLandslider(grid, **kwargs)
+
+
+@pytest.mark.parametrize(
+    "kwargs", [{"cohesion_pa": 0.0}, {"friction_angle_deg": 0.0, "cohesion_pa": 1e6}, {}]
+)
+def test_no_unit_warning_for_zero_or_plausible_values(kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        MDShallowLandslider(planar(slope_deg=10.0), **kwargs)
+
+
 def test_non_square_cells_are_warned_of():
     grid = RasterModelGrid((6, 6), xy_spacing=(10.0, 5.0))
     grid.add_field("topographic__elevation", 0.1 * grid.x_of_node, at="node")

@@ -5,17 +5,7 @@ import pytest
 
 from landlab_mdslide.md import PAPER, BlockModel
 from landlab_mdslide.md import model as md_model
-
-SLIDING = PAPER.replace(
-    mu_s=0.5,
-    mu_slow=0.5,
-    mu_d=0.56,
-    mu_dlow=0.55,
-    friction_sd=0.005,
-    cohesion_mean=0.0,
-    cohesion_sd=0.0,
-    viscosity=0.01,
-)
+from landlab_mdslide.md.parameters import SLIDING
 
 
 def _run(threads, params=SLIDING, n_steps=300, **kwargs):

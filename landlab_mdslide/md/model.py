@@ -482,9 +482,10 @@ class BlockModel:
         data.update({name: (_own_dim(name), a.copy()) for name, a in ledger._asdict().items()})
         data["blocks"] = (("block_prop", "block"), self._blocks.copy())
         data["fparams"] = (_own_dim("fparams"), self._fparams.copy())
-        bond_arrays = (*self.bonds()[:3], self._bond_record().alive.copy())  # flags as they are
-        for name, values in zip(_BOND_NAMES, bond_arrays, strict=True):  # the rest follows
-            data[name] = ("bond", values)
+        b = self._bond_record()
+        bond_arrays = (b.i.copy(), b.j.copy(), b.rest_table[b.rest_kind], b.alive.copy())
+        for name, values in zip(_BOND_NAMES, bond_arrays, strict=True):  # flags as they are
+            data[name] = ("bond", values)  # from_state builds the rest from these
         data["surface_layers"] = (("layer", "zone_x", "zone_y"), self.surface.layers)
         attrs = {
             **self.params.to_attrs(),

@@ -289,3 +289,18 @@ def warn_if_held(p):
 
 #: The paper preset (the defaults), under a name.
 PAPER = Parameters()
+
+#: The paper's lattice set to slide as one from its first steps: static friction below
+#: ``tan(slope_deg)`` dry and wet, dynamic friction below it once wet, no cohesion, a nearly
+#: uniform surface (``friction_sd`` 0.005) and viscous drag 0.01. The kernels' benchmark
+#: (``benchmarks/bench_md.py``) and the tests of its thread counts run it.
+SLIDING = PAPER.replace(
+    mu_s=0.5,
+    mu_slow=0.5,
+    mu_d=0.56,
+    mu_dlow=0.55,
+    friction_sd=0.005,
+    cohesion_mean=0.0,
+    cohesion_sd=0.0,
+    viscosity=0.01,
+)
