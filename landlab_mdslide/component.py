@@ -105,6 +105,14 @@ DRY_UNSTABLE_WARNING_FRACTION = 0.01
 #: model time is at rest: a pile of blocks jammed by stiff contacts jitters at about the
 #: sticking speed, going nowhere (at most ``3 v_d * 10 s = 0.3 m`` at the defaults).
 REST_SPEED_FACTOR, REST_TIME_S = 3.0, 10.0
+#: A patch whose fastest block has gone this many cells (its speed at the looks between
+#: rounds times the time between them) while no block stood on a node the patch had not
+#: covered goes round in circles, and is at rest too (:func:`~.patches.note_confinement`):
+#: on cell-wise gravity, which is not the gradient of one surface, a block can orbit a cell
+#: corner where the cells' downslope directions circulate, gaining energy on every loop,
+#: or rattle across a valley narrower than a cell whose sides are both steeper than its
+#: friction holds; neither goes anywhere, and neither would stop by its speed.
+CONFINED_CELLS = 10.0
 
 
 def _duration(seconds):
@@ -785,6 +793,7 @@ class MDShallowLandslider(Component):
         self._write_factor_of_safety()
         self._write_water()
         self._warn_if_unstable_at_start()
+        self._slope_at_start = self._slope_field_and_gradient()
 
     # ----------------------------------------------------------- properties
 
@@ -908,7 +917,9 @@ class MDShallowLandslider(Component):
     def _step(self, dt):
         rate = self._water_rate(dt)
         depth = self._grid.at_node["soil__depth"]
+        self._take_out_from_closed_nodes()
         self._take_in_soil(depth)
+        self._warn_if_slope_field_is_stale()
         self._infiltration_last = self._infiltration_now()
         o = self._options
         if o.hydrology == "paper":
@@ -937,7 +948,14 @@ class MDShallowLandslider(Component):
         self._write_water()
 
     #: component state a step does not change, or only replaces (never mutates in place)
-    _STEP_SHARED = ("_grid", "_client", "_options", "_routing", "_routing_elevation")
+    _STEP_SHARED = (
+        "_grid",
+        "_client",
+        "_options",
+        "_routing",
+        "_routing_elevation",
+        "_slope_at_start",
+    )
 
     def _written_fields(self):
         """Names of the grid fields a step writes (at node)."""
@@ -1572,6 +1590,42 @@ class MDShallowLandslider(Component):
             down_y = np.where(grad > 0, -dzdy / grad, 0.0)
         return slope, down_x, down_y, dzdx, dzdy
 
+    def _slope_field_and_gradient(self):
+        """Return the given ``topographic__slope`` and the surface's gradient (None: no field)."""
+        given = self._field("topographic__slope")
+        if given is None:
+            return None
+        dzdx, dzdy = self._gradient()
+        return np.array(given, dtype=float), np.hypot(dzdx, dzdy)
+
+    def _warn_if_slope_field_is_stale(self):
+        """Warn once when a given ``topographic__slope`` stays as the slides change the surface.
+
+        The field replaces the surface's gradient wherever it is given; with
+        ``update_topography`` the slides change the surface, and nothing updates the field:
+        a field that has not changed since the component was made while the surface's
+        gradient has (by more than 0.001 somewhere) is stale.
+        """
+        if "stale slope" in self._warned or not self._options.update_topography:
+            return
+        now, start = self._slope_field_and_gradient(), self._slope_at_start
+        if now is None or start is None or not np.array_equal(now[0], start[0]):
+            return
+        moved = np.abs(now[1] - start[1])
+        moved[~self._valid()] = 0.0
+        if moved.max() <= 1e-3:
+            return
+        self._warned.add("stale slope")
+        warnings.warn(
+            "MDShallowLandslider: the grid field topographic__slope, read instead of the "
+            "surface's gradient, has not changed while the slides changed the surface "
+            f"(update_topography=True): the gradient moved by up to {moved.max():.3g} (node "
+            f"{int(np.argmax(moved))}), at {int((moved > 1e-3).sum())} nodes by more than "
+            "0.001; update the field between steps, or remove it",
+            UserWarning,
+            stacklevel=caller_stacklevel(),
+        )
+
     def _tan_phi(self):
         return np.tan(
             np.radians(
@@ -1825,7 +1879,7 @@ class MDShallowLandslider(Component):
                 self._run_bursts(jobs, bar)
                 for patch, _, _, _ in jobs:
                     patch.had_motion |= bool(np.isfinite(patch.model.trigger_time).any())
-                    self._note_speed(patch)
+                    self._note_motion(patch, terrain)
                     if patch in self._patches:
                         self._export_from(patch, terrain)
                     if patch.model.edge_reached and patch in self._patches:
@@ -1925,12 +1979,14 @@ class MDShallowLandslider(Component):
             stacklevel=caller_stacklevel(),
         )
 
-    def _note_speed(self, patch):
+    def _note_motion(self, patch, terrain):
+        """Look at a patch after a round: how slow it is, and whether it gets anywhere."""
         model = patch.model
         rest_speed = REST_SPEED_FACTOR * self._options.v_threshold_m_per_s
         fastest = float(np.sqrt(model.vx**2 + model.vy**2).max()) if model.n_blocks else 0.0
         since_s = patch.start_s if patch.looked_at_s is None else patch.looked_at_s
         patch.looked_at_s = patch.time_s
+        pt.note_confinement(patch, terrain, fastest, patch.time_s - since_s)
         if not patch.had_motion or fastest >= rest_speed:
             patch.slow_for_s = 0.0
             return
@@ -1989,6 +2045,36 @@ class MDShallowLandslider(Component):
         if leaving.any():
             self._ledger.export(patch, leaving, self._grid.dx * self._grid.dy)
             self._take_out(patch, leaving)
+
+    def _take_out_from_closed_nodes(self):
+        """Take out, and book as exported, the blocks on nodes closed since they got there.
+
+        A closed node holds no soil and a block never enters one, so blocks that stand on one
+        stand there because its status changed under them: their soil leaves the grid, as
+        through an outlet, with a warning.
+        """
+        grid = self._grid
+        closed = np.asarray(grid.status_at_node) == grid.BC_NODE_IS_CLOSED
+        n_blocks, volume_m3, first = 0, 0.0, None
+        for patch in list(self._patches):
+            under = patch.nodes_under(grid)
+            leaving = (under >= 0) & closed[np.maximum(under, 0)]
+            if leaving.any():
+                n_blocks += int(leaving.sum())
+                volume_m3 += float(patch.volume_m3[leaving].sum())
+                first = int(under[leaving][0]) if first is None else first
+                self._ledger.export(patch, leaving, grid.dx * grid.dy)
+                self._take_out(patch, leaving)
+        if n_blocks:
+            warnings.warn(
+                f"MDShallowLandslider: {n_blocks} blocks of active slides, carrying "
+                f"{volume_m3:.4g} m3 of soil, stand on nodes closed since they got there "
+                f"(e.g. node {first}): closed nodes hold no soil, so they are taken out and "
+                "their soil is booked as exported (exported_volume), as if it had left "
+                "through an outlet; close nodes where no slide stands to keep it on the grid",
+                UserWarning,
+                stacklevel=caller_stacklevel(),
+            )
 
     def _take_out(self, patch, leaving):
         """Take the blocks ``leaving`` out of ``patch``, their motion recorded first.
@@ -2102,9 +2188,10 @@ class MDShallowLandslider(Component):
         if terrain is None and self._patches:
             terrain = self._terrain()
         rest_speed = REST_SPEED_FACTOR * self._options.v_threshold_m_per_s
+        confined_m = CONFINED_CELLS * min(self._grid.dx, self._grid.dy)
         keep = []
         for patch in self._patches:
-            if patch.at_rest(rest_speed, REST_TIME_S):
+            if patch.at_rest(rest_speed, REST_TIME_S, confined_m):
                 self._record_motion(patch, np.ones(patch.model.n_blocks, dtype=bool))
                 self._ledger.dissolve(patch, terrain, cell_area)
             else:

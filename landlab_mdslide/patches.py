@@ -71,19 +71,29 @@ class Patch:
     displacement_before: np.ndarray = field(default=None)
     slow_for_s: float = 0.0  # how long its fastest block has crept slower than rest speed
     looked_at_s: float | None = None  # model time of the last look at its speeds
+    # nodes its blocks stood on at the looks, and how long and how far (its fastest block's
+    # speed at the looks times the time between them) it has gone since a block last stood
+    # on a node it had not covered
+    visited_nodes: np.ndarray = field(default_factory=lambda: np.empty(0, np.int64))
+    confined_for_s: float = 0.0
+    confined_path_m: float = 0.0
     # blocks that left through an outlet: origin node and displacement (m) when they left
     gone_origin: np.ndarray = field(default_factory=lambda: np.empty(0, np.int64))
     gone_moved_m: np.ndarray = field(default_factory=lambda: np.empty(0))
 
-    def at_rest(self, rest_speed_m_per_s, rest_time_s) -> bool:
-        """Tell whether the patch has moved and is now still.
+    def at_rest(self, rest_speed_m_per_s, rest_time_s, confined_path_m=math.inf) -> bool:
+        """Tell whether the patch has moved and is now still, or goes nowhere.
 
         Still: no block moving, or none faster than ``rest_speed_m_per_s`` for
         ``rest_time_s`` (blocks jammed in a pile jitter at the sticking speed for ever).
+        Going nowhere: for ``rest_time_s`` and ``confined_path_m`` of its fastest block's
+        path, no block has stood on a node the patch had not covered (see
+        :func:`note_confinement`).
         """
         if not self.had_motion:
             return False
-        return not self.model.moving.any() or self.slow_for_s >= rest_time_s
+        confined = self.confined_for_s >= rest_time_s and self.confined_path_m >= confined_path_m
+        return not self.model.moving.any() or self.slow_for_s >= rest_time_s or confined
 
     @property
     def time_s(self) -> float:
@@ -95,12 +105,50 @@ class Patch:
         return self.frame.to_map(self.model.x, self.model.y)
 
     def nodes_under(self, terrain):
-        """Node under each block: the very zone the block model reads."""
+        """Node under each block (-1 off the grid): the very zone the block model reads.
+
+        ``terrain`` is the grid's :class:`~landlab_mdslide.coupling.Terrain`, or anything
+        with its ``shape`` (the grid itself).
+        """
         ix, iy = self.model.surface.zone_of(self.model.x, self.model.y)
         c0, _, r0, _ = self.window
         col, row = ix + c0, iy + r0
         on = (col >= 0) & (col < terrain.shape[1]) & (row >= 0) & (row < terrain.shape[0])
         return np.where(on, row * terrain.shape[1] + col, -1)
+
+
+def note_confinement(patch, terrain, fastest_m_per_s, elapsed_s):
+    """Book a look at ``patch``: the nodes under its blocks, and its path since a new one.
+
+    A block that stands on a node no block of the patch stood on at an earlier look (its
+    origins count as covered) starts the count again; otherwise the patch has gone
+    ``elapsed_s`` more, and its fastest block about ``fastest_m_per_s * elapsed_s`` farther,
+    without getting anywhere.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t, soil, rules = demo_inputs((6, 8))
+    >>> slope = np.full(48, -0.577)  # dz/dx: facing +x
+    >>> patch = new_patch(t, soil, rules, np.array([19]), 0.0, slope, np.zeros(48), np.zeros(48))
+    >>> patch.had_motion = True
+    >>> note_confinement(patch, t, 2.0, 5.0)  # still on its origin
+    >>> patch.confined_for_s, patch.confined_path_m
+    (5.0, 10.0)
+    >>> patch.model.set_positions(patch.model.x + 10.0, patch.model.y)  # a cell downslope
+    >>> note_confinement(patch, t, 2.0, 5.0)
+    >>> patch.confined_for_s, patch.visited_nodes.tolist()
+    (0.0, [19, 20])
+    """
+    under = patch.nodes_under(terrain)
+    known = np.union1d(patch.visited_nodes, patch.origin)
+    entered = np.setdiff1d(under[under >= 0], known)
+    patch.visited_nodes = np.union1d(known, entered)
+    if entered.size or not patch.had_motion:
+        patch.confined_for_s = patch.confined_path_m = 0.0
+    else:
+        patch.confined_for_s += elapsed_s
+        patch.confined_path_m += fastest_m_per_s * elapsed_s
 
 
 def demo_inputs(shape, slope_deg=30.0, depth_m=1.0):
@@ -506,5 +554,6 @@ def merge(host, guest, terrain):
     host.gone_origin = np.concatenate([host.gone_origin, guest.gone_origin])
     host.gone_moved_m = np.concatenate([host.gone_moved_m, guest.gone_moved_m])
     host.had_motion |= guest.had_motion
-    host.slow_for_s = 0.0
+    host.slow_for_s = host.confined_for_s = host.confined_path_m = 0.0
+    host.visited_nodes = np.union1d(host.visited_nodes, guest.visited_nodes)
     grow(host, terrain, union(host.window, guest.window))

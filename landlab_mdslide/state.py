@@ -1,8 +1,9 @@
 """Save and restore a `MDShallowLandslider` with its grid as one netCDF file (groups).
 
-Group ``grid``: shape, spacing, origin, node status and every node field. Group
-``component``: options, clock and bookkeeping arrays. Group ``patch_<k>``: each active
-patch's plane frame, bookkeeping and :meth:`BlockModel.state`.
+Group ``grid``: shape, spacing, origin, node status and every node field; group ``at_grid``
+(when the grid has any): its fields at grid, such as the rain PrecipitationDistribution
+writes there. Group ``component``: options, clock and bookkeeping arrays. Group
+``patch_<k>``: each active patch's plane frame, bookkeeping and :meth:`BlockModel.state`.
 
 The root group carries a format marker (:data:`FORMAT_ATTR`) and a SHA-256 checksum
 (:data:`CHECKSUM_ATTR`) of the file's whole content: every group's dimensions and
@@ -79,8 +80,10 @@ _PATCH_ATTRS = (
     "slow_for_s",
     "looked_at_s",
 )
+#: Patch attributes that files written before them lack (read as 0 there).
+_LATER_PATCH_ATTRS = ("confined_for_s", "confined_path_m")
 _NODE_STATUSES = (0, 1, 2, 3, 4)  # core, fixed value, fixed gradient, looped, closed
-_CHECKED_VALUES = ("status_at_node", "patch_origin", "patch_gone_origin")
+_CHECKED_VALUES = ("status_at_node", "patch_origin", "patch_gone_origin", "patch_visited_nodes")
 
 #: Root attribute marking a state file; its value is the layout version.
 FORMAT_ATTR = "landlab_mdslide_state"
@@ -159,6 +162,12 @@ def _write_groups(component, path):
         },
     )
     grid_ds.to_netcdf(path, group="grid", mode="w", engine="netcdf4")
+    if len(grid.at_grid):  # rain at grid, as PrecipitationDistribution writes it
+        at_grid = {}
+        for name in grid.at_grid.keys():  # (its items() are empty in Landlab 2.11)
+            values = grid.at_grid[name]
+            at_grid[name] = ("value", np.atleast_1d(values), {"scalar": int(np.ndim(values) == 0)})
+        xr.Dataset(at_grid).to_netcdf(path, group="at_grid", mode="a", engine="netcdf4")
     comp_ds.to_netcdf(path, group="component", mode="a", engine="netcdf4")
     for k, patch in enumerate(component._patches):
         ds = patch.model.state()
@@ -166,6 +175,7 @@ def _write_groups(component, path):
             ds[f"patch_{name}"] = ("patch_block", getattr(patch, name))
         for name in _GONE_ARRAYS:
             ds[f"patch_{name}"] = ("gone_block", getattr(patch, name))
+        ds["patch_visited_nodes"] = ("visited_node", patch.visited_nodes)
         ds.attrs.update({f"frame_{n}": getattr(patch.frame, n) for n in _FRAME})
         ds.attrs.update(
             start_s=patch.start_s,
@@ -174,6 +184,8 @@ def _write_groups(component, path):
             window=list(patch.window),
             slow_for_s=patch.slow_for_s,
             looked_at_s=(np.nan if patch.looked_at_s is None else patch.looked_at_s),
+            confined_for_s=patch.confined_for_s,
+            confined_path_m=patch.confined_path_m,
         )
         ds.to_netcdf(path, group=f"patch_{k}", mode="a", engine="netcdf4")
 
@@ -479,6 +491,11 @@ def _check_layout(path, content):
                 )
     for name in content["/grid/"]["vars"]:
         _var(path, content, "/grid/", name, ("node",))
+    for name, (dims, values) in content.get("/at_grid/", {"vars": {}})["vars"].items():
+        if dims != ("value",) or values.shape != (1,) or values.dtype.kind not in "biuf":
+            raise _inconsistent(
+                path, f"at_grid/{name} is {values.dtype} of shape {values.shape} on {dims}"
+            )
     status = _var(path, content, "/grid/", "status_at_node", ("node",))
     if not np.isin(status, _NODE_STATUSES).all():
         raise _inconsistent(path, "grid/status_at_node holds values that are no node status")
@@ -534,6 +551,13 @@ def _check_patch(path, content, group, shape):
             )
     _node_indices(path, f"{name_of}/patch_origin", arrays["origin"], n_nodes)
     _node_indices(path, f"{name_of}/patch_gone_origin", gone["gone_origin"], n_nodes)
+    for name in _LATER_PATCH_ATTRS:
+        if name in content[group]["attrs"]:
+            value = _attr(path, content, group, name)
+            _numbers(path, f"{name_of} attribute {name}", value, count=1)
+    if "patch_visited_nodes" in content[group]["vars"]:
+        visited = _var(path, content, group, "patch_visited_nodes", ("visited_node",))
+        _node_indices(path, f"{name_of}/patch_visited_nodes", visited, n_nodes)
     c0, c1, r0, r1 = _numbers(
         path,
         f"{name_of} attribute window",
@@ -602,6 +626,10 @@ def _build(cls, nc):
             at="node",
             clobber=True,
         )
+    if "at_grid" in nc.groups:
+        for name, var in _open_group(nc, "at_grid").data_vars.items():
+            values = var.values.copy()
+            grid.add_field(name, values[0] if var.attrs.get("scalar") else values, at="grid")
     c = _open_group(nc, "component")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # it warned when it was made
@@ -643,6 +671,13 @@ def _build(cls, nc):
                 looked_at_s=(
                     None if np.isnan(p.attrs["looked_at_s"]) else float(p.attrs["looked_at_s"])
                 ),
+                # older files have no record of where their patches went
+                visited_nodes=(
+                    p["patch_visited_nodes"].values.astype(np.int64)
+                    if "patch_visited_nodes" in p
+                    else np.empty(0, np.int64)
+                ),
+                **{name: float(p.attrs.get(name, 0.0)) for name in _LATER_PATCH_ATTRS},
                 **arrays,
             )
         )

@@ -120,6 +120,49 @@ def test_closed_edges_are_walls_nothing_leaves_nothing_lands_on_them():
         assert not closed[under].any()
 
 
+def test_blocks_on_nodes_closed_under_them_leave_as_exported_with_a_warning():
+    grid = plane((8, 30), 30.0, depth=0.0)
+    ids = source(grid, (4, 8), (2, 6))
+    grid.at_node["soil__depth"][ids > 0] = 1.0
+    slider = MDShallowLandslider(grid, release="sources")
+    slider.run_one_step(5.0)
+    (patch,) = slider._patches
+    under = patch.nodes_under(grid)
+    closing = np.unique(under)[:3]
+    on_them = float(patch.volume_m3[np.isin(under, closing)].sum())
+    exported, n_blocks = slider.exported_volume, slider.n_blocks
+    grid.status_at_node[closing] = grid.BC_NODE_IS_CLOSED
+    with pytest.warns(UserWarning, match=r"stand on nodes closed since they got there"):
+        slider.run_one_step(1.0)
+    assert on_them > 0
+    assert slider.n_blocks < n_blocks
+    assert slider.exported_volume == pytest.approx(exported + on_them, rel=1e-12)
+    assert volume(grid, slider) == pytest.approx(16 * 100.0, rel=1e-12)
+    assert (grid.at_node["soil__depth"][closing] == 0).all()
+    for patch in slider._patches:
+        assert not np.isin(patch.nodes_under(grid), closing).any()
+
+
+@pytest.mark.parametrize("kept_up", [False, True])
+def test_a_slope_field_left_as_the_slides_change_the_surface_is_warned_of(kept_up):
+    grid = plane((8, 30), 30.0, depth=0.0)
+    ids = source(grid, (4, 8), (2, 6))
+    grid.at_node["soil__depth"][ids > 0] = 1.0
+    slope = grid.add_full("topographic__slope", math.tan(math.radians(30.0)), at="node")
+    slider = MDShallowLandslider(grid, release="sources", update_topography=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        slider.run_one_step(60.0)  # the slide changes the surface
+    if kept_up:
+        slope[:] = grid.calc_slope_at_node(grid.at_node["topographic__elevation"])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        slider.run_one_step(1.0)
+        slider.run_one_step(1.0)
+    stale = [w for w in caught if "has not changed while the slides changed" in str(w.message)]
+    assert len(stale) == (0 if kept_up else 1)
+
+
 def test_open_edge_is_an_outlet_that_counts_what_leaves():
     grid = plane((10, 12), 35.0, closed=(False, True, True, True))  # east edge open
     source(grid, (2, 6), (3, 7))
@@ -306,6 +349,67 @@ def test_debris_released_on_a_steep_slope_stops_on_a_fan_with_a_real_travel_angl
     L_r = 1.9 * v_source**0.16 * H**0.83
     assert L_r / 2.6 < L < 2.6 * L_r
     assert 2.0 < top_speed < 40.0  # metres per second, like real debris
+
+
+def swirl_around_a_corner(turn_deg):
+    """Four nodes around a cell corner, each dipping ``tan = 0.6`` inwards turned ``turn_deg``
+    clockwise (by the central differences of their neighbours), a 1 m source on one of them.
+
+    Turned, the cells' downslope directions circulate around the corner: cell-wise gravity
+    that is not the gradient of any surface.
+    """
+    n = 10
+    z = np.full((n, n), 100.0)
+    for r, c in [(4, 4), (4, 5), (5, 4), (5, 5)]:
+        px, py = c - 4.5, r - 4.5
+        inward, clockwise = -np.array([px, py]), np.array([py, -px])
+        turn = math.radians(turn_deg)
+        d = math.cos(turn) * inward + math.sin(turn) * clockwise
+        gx, gy = -0.6 * d / np.hypot(*d)
+        if c == 4:
+            z[r, 3] = z[r, 5] - 2 * DX * gx
+        else:
+            z[r, 6] = z[r, 4] + 2 * DX * gx
+        if r == 4:
+            z[3, c] = z[5, c] - 2 * DX * gy
+        else:
+            z[6, c] = z[4, c] + 2 * DX * gy
+    grid = RasterModelGrid((n, n), xy_spacing=DX)
+    grid.add_field("topographic__elevation", z.ravel(), at="node")
+    grid.add_zeros("soil__depth", at="node")[4 * n + 4] = 1.0
+    grid.add_zeros("mass__wasting_id", at="node", dtype=int)[4 * n + 4] = 1
+    return grid
+
+
+@pytest.mark.parametrize("turn_deg", [0.0, 31.0])
+def test_a_block_circling_a_cell_corner_is_at_rest_within_the_step(turn_deg):
+    # turned 31 degrees, the block gained energy on every loop and its patch never came to
+    # rest: a day's step took hours; in a pit (0 degrees) it stops by its speed
+    grid = swirl_around_a_corner(turn_deg)
+    slider = MDShallowLandslider(grid, release="sources")
+    slider.run_one_step(600.0)
+    assert slider.n_active_patches == 0
+    assert volume(grid, slider) == pytest.approx(100.0, abs=1e-9)
+    corner = [44, 45, 54, 55]
+    assert grid.at_node["soil__depth"][corner].sum() * DX * DX == pytest.approx(100.0)
+
+
+def test_where_a_patch_went_is_saved_and_a_loaded_one_comes_to_rest_as_the_first(tmp_path):
+    grid = swirl_around_a_corner(31.0)
+    slider = MDShallowLandslider(grid, release="sources")
+    for _ in range(12):  # until it has circled for a while, not yet at rest
+        slider.run_one_step(1.0)
+        (patch,) = slider._patches
+        if patch.confined_for_s > 3.0:
+            break
+    assert patch.confined_for_s > 3.0 and patch.visited_nodes.size > 1
+    slider.save(tmp_path / "circling.nc")
+    loaded = MDShallowLandslider.load(tmp_path / "circling.nc")
+    for each in (slider, loaded):
+        each.run_one_step(30.0)
+    assert slider.n_active_patches == loaded.n_active_patches == 0
+    for name in ("soil__depth", "landslide__displacement"):
+        assert np.array_equal(slider.grid.at_node[name], loaded.grid.at_node[name]), name
 
 
 def test_coulomb_rheology_stops_on_the_slope_voellmy_runs_out():

@@ -105,6 +105,42 @@ def test_round_trip_continues_bit_for_bit(tmp_path):
     assert np.isfinite(c.grid.at_node["landslide__trigger_time"]).any()
 
 
+@pytest.mark.parametrize("rain", [30.0, [30.0]], ids=["scalar", "one value"])
+def test_rain_at_grid_is_saved_and_the_run_continues_bit_for_bit(tmp_path, rain):
+    # only node fields were saved: a loaded run lost PrecipitationDistribution's rain
+    def storm():
+        grid = planar((8, 6))
+        grid.at_node.pop("rainfall__flux")
+        grid.add_field("rainfall__flux", rain, at="grid")
+        slider = MDShallowLandslider(grid, seed_fs=1.3)
+        slider.run_one_step(1800.0)
+        return slider
+
+    a, b = storm(), storm()
+    b.save(tmp_path / "state.nc")
+    c = MDShallowLandslider.load(tmp_path / "state.nc")
+    assert np.shape(c.grid.at_grid["rainfall__flux"]) == np.shape(rain)
+    assert np.array_equal(c.grid.at_grid["rainfall__flux"], rain)
+    for each in (a, c):
+        each.run_one_step(1800.0)
+    for name in a.grid.at_node:
+        assert np.array_equal(a.grid.at_node[name], c.grid.at_node[name], equal_nan=True), name
+    assert a.water_balance == c.water_balance
+
+
+def test_a_field_at_grid_of_more_than_one_value_fails_to_load(tmp_path):
+    path = tmp_path / "state.nc"
+    slider = MDShallowLandslider(planar((8, 6)))
+    slider.grid.add_field("rainfall__flux", 30.0, at="grid")
+    slider.save(path)
+    with netCDF4.Dataset(path, "a") as nc:
+        nc["at_grid"].createDimension("other", 2)
+        nc["at_grid"].createVariable("two", "f8", ("other",))[:] = [1.0, 2.0]
+    st._seal(path)
+    with pytest.raises(ValueError, match="at_grid/two is float64 of shape"):
+        MDShallowLandslider.load(path)
+
+
 def test_load_keeps_the_wet_factor_of_safety(tmp_path):
     # load() recomputed FS dry (1.210 where 1.119 was saved), and its "restore" copied the
     # xarray-backed field onto itself
