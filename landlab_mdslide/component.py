@@ -158,6 +158,7 @@ class SliderOptions:
     conductivity_m_per_s: float = sw.CONDUCTIVITY_M_PER_S
     antecedent_recharge_mm_per_day: float = 0.0
     flow_director: str = "MFD"
+    hydrology_substep_s: float | None = 3600.0
     release: str = "both"
     rheology: str = "voellmy"
     voellmy_mu: float = 0.1
@@ -238,10 +239,11 @@ class SliderOptions:
         for name in ("wet_friction_ratio", "dynamic_friction_ratio", "porosity"):
             if not 0 < getattr(self, name) <= 1:
                 raise ValueError(f"{name} must lie in (0, 1], got {getattr(self, name)!r}")
-        if self.md_dt_s is not None:
-            object.__setattr__(self, "md_dt_s", _real("md_dt_s", self.md_dt_s))
-            if not self.md_dt_s > 0:
-                raise ValueError(f"md_dt_s must be None or > 0, got {self.md_dt_s!r}")
+        for name in ("md_dt_s", "hydrology_substep_s"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, _real(name, getattr(self, name)))
+                if not getattr(self, name) > 0:
+                    raise ValueError(f"{name} must be None or > 0, got {getattr(self, name)!r}")
         if self.release not in _RELEASES:
             raise ValueError(f"release must be one of {_RELEASES}, got {self.release!r}")
         if self.rheology not in _RHEOLOGIES:
@@ -426,6 +428,13 @@ class MDShallowLandslider(Component):
         Flow director of the soil water's own FlowAccumulator, used when the grid has no
         FlowAccumulator fields (default "MFD": D8 puts a hollow's water on a few diagonal
         lines).
+    hydrology_substep_s : float or None
+        With ``hydrology="topmodel"``, a step longer than this is taken in sub-steps, the
+        first this long and each twice the one before (a 5-day step: 1, 2, 4, 8, 16 and 32
+        h, then the 57 h left), each drained, screened and released in turn: the water table
+        peaks hours to days after the rain (``n z / K_s`` is 3-13 h for 0.3-1.2 m of soil
+        at the defaults), and one long step would see only its end. Default 3600 s (an
+        hourly step is one step); None: every step in one.
     release : {"both", "unstable", "sources"}
         Where blocks come from: the factor-of-safety screen (``"unstable"``), the mapped
         source areas ``mass__wasting_id > 0`` (``"sources"``; released at the first step
@@ -716,6 +725,7 @@ class MDShallowLandslider(Component):
         conductivity_m_per_s=sw.CONDUCTIVITY_M_PER_S,
         antecedent_recharge_mm_per_day=0.0,
         flow_director="MFD",
+        hydrology_substep_s=3600.0,
         seed=None,
         client=None,
     ):
@@ -921,7 +931,35 @@ class MDShallowLandslider(Component):
         self._take_in_soil(depth)
         self._warn_if_slope_field_is_stale()
         self._infiltration_last = self._infiltration_now()
+        slide_change_before = self._ledger.slide_change_m.copy()
+        start_s = self._time_s
+        for end_s in self._substep_ends(start_s, dt):
+            self._substep(rate, end_s - self._time_s, end_s)
+        self._write_step_change(slide_change_before)
+
+    def _substep_ends(self, start_s, dt):
+        """Return the clock at the end of each sub-step of a step (``hydrology_substep_s``)."""
+        first = self._options.hydrology_substep_s
+        if self._options.hydrology != "topmodel" or first is None:
+            return [start_s + dt]
+        ends, done, length = [], 0.0, first
+        while done + length < dt:
+            done += length
+            ends.append(start_s + done)
+            length *= 2.0
+        return [*ends, start_s + dt]
+
+    def _write_step_change(self, slide_change_before):
+        """Erosion and deposition over the whole step, its sub-steps together."""
+        at = self._grid.at_node
+        step_change = self._ledger.slide_change_m - slide_change_before
+        at["landslide__erosion"][:] = np.maximum(-step_change, 0.0)
+        at["landslide__deposition"][:] = np.maximum(step_change, 0.0)
+
+    def _substep(self, rate, dt, end_s):
+        """Drain ``dt`` seconds at ``rate``, screen, release, slide to ``end_s``, write back."""
         o = self._options
+        depth = self._grid.at_node["soil__depth"]
         if o.hydrology == "paper":
             water_end = self._water_m + rate * dt
             block_rate = rate
@@ -940,9 +978,9 @@ class MDShallowLandslider(Component):
         if o.release in ("unstable", "both"):
             fs_end = self._fs(water_end, self._ledger.base_m)
             self._seed_unstable(fs_end < o.seed_fs)
-        self._advance_patches(block_rate, self._time_s + dt, dt)
+        self._advance_patches(block_rate, end_s, dt)
         self._water_m = water_end
-        self._time_s += dt
+        self._time_s = end_s
         self._write_back()
         self._dissolve_rested()
         self._write_water()

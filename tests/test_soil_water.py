@@ -407,3 +407,46 @@ def test_the_main_job_fails_hollows_first_in_separate_landslides():
     assert np.abs(grid.x_of_node[first] - axes).min() <= grid.dx
     area = slider.drainage_area
     assert area[first] > np.percentile(area[grid.core_nodes], 90)
+
+
+# ------------------------------------------------------------------ long steps
+
+
+def failed_after_a_storm(dry_steps, dry_days=30.0, **kwargs):
+    """Nodes failed after 4 h of 15 mm/h and ``dry_days`` dry in ``dry_steps`` steps."""
+    from landlab_mdslide.synthetic import hillslope_hollow
+
+    grid = hillslope_hollow(shape=(30, 20))
+    rain = grid.add_zeros("rainfall__flux", at="node", clobber=True)
+    slider = MDShallowLandslider(grid, **kwargs)
+    rain[:] = 15.0
+    for _ in range(4):
+        slider.run_one_step(3600.0)
+    assert not grid.at_node["landslide__failed"].any()  # the table peaks after the rain
+    rain[:] = 0.0
+    for _ in range(dry_steps):
+        slider.run_one_step(dry_days * 86400.0 / dry_steps)
+    return int(grid.at_node["landslide__failed"].sum())
+
+
+def test_one_long_dry_step_sees_the_water_table_peak_that_hourly_steps_see():
+    # in one step the water of the month's end held through it: 110 nodes against 172
+    hourly = failed_after_a_storm(720)
+    assert hourly > 100
+    assert failed_after_a_storm(1) == pytest.approx(hourly, rel=0.1)
+    assert failed_after_a_storm(1, hydrology_substep_s=None) < 0.8 * hourly
+
+
+def test_sub_steps_double_from_the_first_and_end_with_the_step():
+    slider = MDShallowLandslider(planar())
+    hours = np.array(slider._substep_ends(0.0, 5 * 86400.0)) / 3600.0
+    assert hours.tolist() == [1.0, 3.0, 7.0, 15.0, 31.0, 63.0, 120.0]
+    assert slider._substep_ends(10.0, 3600.0) == [3610.0]  # an hourly step is one step
+    paper = MDShallowLandslider(planar(), hydrology="paper")
+    assert paper._substep_ends(0.0, 86400.0) == [86400.0]
+
+
+@pytest.mark.parametrize("value", [0.0, -1.0, float("nan")])
+def test_a_bad_sub_step_is_refused(value):
+    with pytest.raises(ValueError, match="hydrology_substep_s"):
+        MDShallowLandslider(planar(), hydrology_substep_s=value)
