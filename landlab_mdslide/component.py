@@ -63,13 +63,14 @@ _UNSAID_UNITS = ("?", "", "unknown")
 #: Soil bulk densities the component takes (kg/m3): beyond them the value is another unit's
 #: (g/cm3 or t/m3 give 1-3) or not a soil's (dry peat is about 100, rock under 3,000).
 _SOIL_DENSITY_RANGE = (100.0, 5000.0)
-#: Largest values that look like another unit's when no core node has more: a friction angle
-#: of at most pi/2 degrees (radians; soils have 15-50 degrees) and a cohesion of at most 100
-#: Pa (kPa; root and soil cohesions are 0 or 0.5-20 kPa, Schmidt et al. 2001).
-#: field -> (that value, the units it is read in, the other units, their factor to these).
+#: Values that look like another unit's when every core node has less: a friction angle
+#: below pi/2 degrees (radians; soils have 15-50 degrees) and a cohesion below 50 Pa (kPa;
+#: root and soil cohesions are 0, or 0.05-0.1 kPa for sands and burned soils up to 20 kPa,
+#: Schmidt et al. 2001).
+#: field -> (that bound, the units it is read in, the other units, their factor to these).
 _LOOKS_LIKE_OTHER_UNITS = {
     "soil__internal_friction_angle": (math.pi / 2, "degrees", "radians", math.degrees(1.0)),
-    "soil__mode_total_cohesion": (100.0, "Pa", "kPa", 1000.0),
+    "soil__mode_total_cohesion": (50.0, "Pa", "kPa", 1000.0),
 }
 #: Elevations that are nodata markers of common DEM formats, not ground.
 _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
@@ -111,7 +112,9 @@ REST_SPEED_FACTOR, REST_TIME_S = 3.0, 10.0
 #: on cell-wise gravity, which is not the gradient of one surface, a block can orbit a cell
 #: corner where the cells' downslope directions circulate, gaining energy on every loop,
 #: or rattle across a valley narrower than a cell whose sides are both steeper than its
-#: friction holds; neither goes anywhere, and neither would stop by its speed.
+#: friction holds; neither goes anywhere, and neither would stop by its speed. (A slide's
+#: tail that runs down onto its stopped toe over its own origins, for as long, is taken as
+#: such too: docs/component.md, limitations.)
 CONFINED_CELLS = 10.0
 
 
@@ -803,7 +806,8 @@ class MDShallowLandslider(Component):
         self._write_factor_of_safety()
         self._write_water()
         self._warn_if_unstable_at_start()
-        self._slope_at_start = self._slope_field_and_gradient()
+        self._slope_last = self._slope_field_and_gradient()  # the stale-slope warning's
+        self._status_last = np.array(grid.status_at_node)  # to see changes between steps
 
     # ----------------------------------------------------------- properties
 
@@ -927,8 +931,11 @@ class MDShallowLandslider(Component):
     def _step(self, dt):
         rate = self._water_rate(dt)
         depth = self._grid.at_node["soil__depth"]
-        self._take_out_from_closed_nodes()
-        self._take_in_soil(depth)
+        status_changed = not np.array_equal(self._grid.status_at_node, self._status_last)
+        # a removal where nodes were closed too comes out of the blocks there, as before
+        self._take_in_soil(depth, self._status_last if status_changed else None)
+        if status_changed:
+            self._follow_status_change()
         self._warn_if_slope_field_is_stale()
         self._infiltration_last = self._infiltration_now()
         slide_change_before = self._ledger.slide_change_m.copy()
@@ -992,7 +999,7 @@ class MDShallowLandslider(Component):
         "_options",
         "_routing",
         "_routing_elevation",
-        "_slope_at_start",
+        "_slope_last",
     )
 
     def _written_fields(self):
@@ -1027,7 +1034,7 @@ class MDShallowLandslider(Component):
 
     # ------------------------------------------------------- external soil
 
-    def _take_in_soil(self, depth):
+    def _take_in_soil(self, depth, status=None):
         """Take in what other components did to ``soil__depth`` since the last write-back.
 
         The change goes to the ledger as an external change (not landslide erosion or
@@ -1043,7 +1050,7 @@ class MDShallowLandslider(Component):
         cell = self._grid.dx * self._grid.dy
         short = ledger.shortfall(depth)
         if self._patches and short.any():
-            terrain = self._terrain()
+            terrain = self._terrain(status)
             arrived = ledger.carried(self._patches, terrain, cell)[0]
             share = np.zeros_like(arrived)
             np.divide(short, arrived, out=share, where=(arrived > 0) & (short > 0))
@@ -1349,14 +1356,14 @@ class MDShallowLandslider(Component):
 
         Both pass the checks of valid values (any angle in [0, 90) degrees, any cohesion >= 0),
         but a friction angle below pi/2 degrees at every core node is no soil's, and neither
-        is a cohesion of 0-100 Pa that is not 0 everywhere (:data:`_LOOKS_LIKE_OTHER_UNITS`).
+        is a cohesion below 50 Pa that is not 0 everywhere (:data:`_LOOKS_LIKE_OTHER_UNITS`).
         """
         core = self._grid.core_nodes
-        for name, (largest, units, other, factor) in _LOOKS_LIKE_OTHER_UNITS.items():
+        for name, (bound, units, other, factor) in _LOOKS_LIKE_OTHER_UNITS.items():
             keyword = _FIELD_FOR_KEYWORD[name][0]
             values = self._node_param(name, getattr(self._options, keyword))[core]
             high = float(values.max(initial=0.0))
-            if not 0.0 < high <= largest:
+            if not 0.0 < high < bound:
                 continue
             if name in self._grid.at_node:
                 said = f"the grid field {name} is at most {high:g} at every core node"
@@ -1637,29 +1644,30 @@ class MDShallowLandslider(Component):
         return np.array(given, dtype=float), np.hypot(dzdx, dzdy)
 
     def _warn_if_slope_field_is_stale(self):
-        """Warn once when a given ``topographic__slope`` stays as the slides change the surface.
+        """Warn once when a given ``topographic__slope`` stays as the surface changes under it.
 
-        The field replaces the surface's gradient wherever it is given; with
-        ``update_topography`` the slides change the surface, and nothing updates the field:
-        a field that has not changed since the component was made while the surface's
-        gradient has (by more than 0.001 somewhere) is stale.
+        The field replaces the surface's gradient wherever it is given, and nothing updates
+        it: a field that has not changed since the last step while the surface's gradient
+        has (by more than 0.001 somewhere: slides with ``update_topography``, or another
+        component) is stale.
         """
-        if "stale slope" in self._warned or not self._options.update_topography:
+        last, now = self._slope_last, self._slope_field_and_gradient()
+        self._slope_last = now
+        if "stale slope" in self._warned or now is None or last is None:
             return
-        now, start = self._slope_field_and_gradient(), self._slope_at_start
-        if now is None or start is None or not np.array_equal(now[0], start[0]):
-            return
-        moved = np.abs(now[1] - start[1])
+        if not np.array_equal(now[0], last[0]):
+            return  # kept up
+        moved = np.abs(now[1] - last[1])
         moved[~self._valid()] = 0.0
-        if moved.max() <= 1e-3:
+        if not moved.max() > 1e-3:
             return
         self._warned.add("stale slope")
         warnings.warn(
             "MDShallowLandslider: the grid field topographic__slope, read instead of the "
-            "surface's gradient, has not changed while the slides changed the surface "
-            f"(update_topography=True): the gradient moved by up to {moved.max():.3g} (node "
-            f"{int(np.argmax(moved))}), at {int((moved > 1e-3).sum())} nodes by more than "
-            "0.001; update the field between steps, or remove it",
+            "surface's gradient, has not changed while the surface did: the gradient moved "
+            f"by up to {moved.max():.3g} (node {int(np.argmax(moved))}) since the last step, "
+            f"at {int((moved > 1e-3).sum())} nodes by more than 0.001; update the field "
+            "between steps, or remove it",
             UserWarning,
             stacklevel=caller_stacklevel(),
         )
@@ -1744,10 +1752,11 @@ class MDShallowLandslider(Component):
                 stacklevel=3,
             )
 
-    def _terrain(self) -> cp.Terrain:
+    def _terrain(self, status=None) -> cp.Terrain:
         """Build what blocks feel on every node now.
 
-        Returns a :class:`~landlab_mdslide.coupling.Terrain`.
+        On the node statuses ``status`` (default: the grid's). Returns a
+        :class:`~landlab_mdslide.coupling.Terrain`.
         """
         grid, o = self._grid, self._options
         slope, down_x, down_y, _, _ = self._slope_and_direction()
@@ -1766,10 +1775,11 @@ class MDShallowLandslider(Component):
         # mapped sources have failed: no cohesion, every friction at the wet dynamic value
         mu_s, mu_slow, mu_d = (np.where(released, mu_dlow, mu) for mu in (mu_s, mu_slow, mu_d))
         cohesion = np.where(released, 0.0, cohesion)
-        status = grid.status_at_node
+        status = np.asarray(grid.status_at_node if status is None else status)
+        finite = np.isfinite(grid.at_node["topographic__elevation"])
         kind = np.full(grid.number_of_nodes, cp.OUTLET, dtype=np.int64)
-        kind[grid.core_nodes] = cp.GROUND
-        kind[(status == grid.BC_NODE_IS_CLOSED) | ~self._valid()] = cp.WALL
+        kind[status == grid.BC_NODE_IS_CORE] = cp.GROUND
+        kind[(status == grid.BC_NODE_IS_CLOSED) | ~finite] = cp.WALL  # (valid_nodes: grid status)
         return cp.Terrain(
             tuple(grid.shape),
             grid.dx,
@@ -2084,13 +2094,21 @@ class MDShallowLandslider(Component):
             self._ledger.export(patch, leaving, self._grid.dx * self._grid.dy)
             self._take_out(patch, leaving)
 
-    def _take_out_from_closed_nodes(self):
-        """Take out, and book as exported, the blocks on nodes closed since they got there.
+    def _follow_status_change(self):
+        """Stand the patches on the grid's new node statuses.
 
         A closed node holds no soil and a block never enters one, so blocks that stand on one
-        stand there because its status changed under them: their soil leaves the grid, as
-        through an outlet, with a warning.
+        stand there because its status changed under them: they are taken out, and their
+        soil leaves the grid as through an outlet (booked as exported), with a warning.
         """
+        self._status_last = np.array(self._grid.status_at_node)
+        self._take_out_from_closed_nodes()
+        terrain = self._terrain()
+        for patch in self._patches:
+            pt.grow(patch, terrain, patch.window)  # its walls and outlets as they are now
+
+    def _take_out_from_closed_nodes(self):
+        """Take out, and book as exported, the blocks on closed nodes (with a warning)."""
         grid = self._grid
         closed = np.asarray(grid.status_at_node) == grid.BC_NODE_IS_CLOSED
         n_blocks, volume_m3, first = 0, 0.0, None

@@ -81,18 +81,18 @@ class Patch:
     gone_origin: np.ndarray = field(default_factory=lambda: np.empty(0, np.int64))
     gone_moved_m: np.ndarray = field(default_factory=lambda: np.empty(0))
 
-    def at_rest(self, rest_speed_m_per_s, rest_time_s, confined_path_m=math.inf) -> bool:
+    def at_rest(self, rest_speed_m_per_s, rest_time_s, confined_after_m=math.inf) -> bool:
         """Tell whether the patch has moved and is now still, or goes nowhere.
 
         Still: no block moving, or none faster than ``rest_speed_m_per_s`` for
         ``rest_time_s`` (blocks jammed in a pile jitter at the sticking speed for ever).
-        Going nowhere: for ``rest_time_s`` and ``confined_path_m`` of its fastest block's
+        Going nowhere: for ``rest_time_s`` and ``confined_after_m`` of its fastest block's
         path, no block has stood on a node the patch had not covered (see
         :func:`note_confinement`).
         """
         if not self.had_motion:
             return False
-        confined = self.confined_for_s >= rest_time_s and self.confined_path_m >= confined_path_m
+        confined = self.confined_for_s >= rest_time_s and self.confined_path_m >= confined_after_m
         return not self.model.moving.any() or self.slow_for_s >= rest_time_s or confined
 
     @property

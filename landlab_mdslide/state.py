@@ -162,11 +162,8 @@ def _write_groups(component, path):
         },
     )
     grid_ds.to_netcdf(path, group="grid", mode="w", engine="netcdf4")
-    if len(grid.at_grid):  # rain at grid, as PrecipitationDistribution writes it
-        at_grid = {}
-        for name in grid.at_grid.keys():  # (its items() are empty in Landlab 2.11)
-            values = grid.at_grid[name]
-            at_grid[name] = ("value", np.atleast_1d(values), {"scalar": int(np.ndim(values) == 0)})
+    at_grid = _at_grid_fields(grid)
+    if at_grid:  # rain at grid, as PrecipitationDistribution writes it
         xr.Dataset(at_grid).to_netcdf(path, group="at_grid", mode="a", engine="netcdf4")
     comp_ds.to_netcdf(path, group="component", mode="a", engine="netcdf4")
     for k, patch in enumerate(component._patches):
@@ -188,6 +185,32 @@ def _write_groups(component, path):
             confined_path_m=patch.confined_path_m,
         )
         ds.to_netcdf(path, group=f"patch_{k}", mode="a", engine="netcdf4")
+
+
+def _at_grid_fields(grid):
+    """Return the grid's numeric fields at grid, each on dimensions of its own (a scalar none).
+
+    A field at grid that holds no numbers (a string, an object) is not saved, with a warning.
+    """
+    fields = {}
+    for name in grid.at_grid.keys():  # (its items() are empty in Landlab 2.11)
+        values = np.asarray(grid.at_grid[name])
+        if values.dtype.kind not in "biuf":
+            warnings.warn(
+                f"MDShallowLandslider.save: the field {name!r} at grid holds {values.dtype} "
+                "values, not numbers: it is not saved",
+                UserWarning,
+                stacklevel=4,
+            )
+            continue
+        dims = tuple(f"{name}__axis_{k}" for k in range(values.ndim))
+        is_bool = values.dtype == bool
+        fields[name] = (
+            dims,
+            values.astype(np.int8) if is_bool else values,
+            {"is_bool": int(is_bool)},
+        )
+    return fields
 
 
 def _seal(path):
@@ -274,7 +297,7 @@ def _walk(group, h, content, path):
         # dtype and shape in a view of one copied element (the data are let go)
         kept = raw
         if name not in _CHECKED_VALUES and raw.size:
-            kept = np.broadcast_to(raw.ravel()[:1].copy(), raw.shape)
+            kept = np.broadcast_to(raw.ravel()[0], raw.shape)
         entry["vars"][name] = (tuple(var.dimensions), kept)
     for name in sorted(group.groups):
         _walk(group.groups[name], h, content, f"{path}{name}/")
@@ -491,11 +514,9 @@ def _check_layout(path, content):
                 )
     for name in content["/grid/"]["vars"]:
         _var(path, content, "/grid/", name, ("node",))
-    for name, (dims, values) in content.get("/at_grid/", {"vars": {}})["vars"].items():
-        if dims != ("value",) or values.shape != (1,) or values.dtype.kind not in "biuf":
-            raise _inconsistent(
-                path, f"at_grid/{name} is {values.dtype} of shape {values.shape} on {dims}"
-            )
+    for name, (_, values) in content.get("/at_grid/", {"vars": {}})["vars"].items():
+        if values.dtype.kind not in "biuf":
+            raise _inconsistent(path, f"at_grid/{name} holds {values.dtype} values, not numbers")
     status = _var(path, content, "/grid/", "status_at_node", ("node",))
     if not np.isin(status, _NODE_STATUSES).all():
         raise _inconsistent(path, "grid/status_at_node holds values that are no node status")
@@ -628,8 +649,8 @@ def _build(cls, nc):
         )
     if "at_grid" in nc.groups:
         for name, var in _open_group(nc, "at_grid").data_vars.items():
-            values = var.values.copy()
-            grid.add_field(name, values[0] if var.attrs.get("scalar") else values, at="grid")
+            values = var.values.astype(bool) if var.attrs.get("is_bool") else var.values.copy()
+            grid.add_field(name, values, at="grid")
     c = _open_group(nc, "component")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # it warned when it was made

@@ -120,18 +120,28 @@ def test_closed_edges_are_walls_nothing_leaves_nothing_lands_on_them():
         assert not closed[under].any()
 
 
-def test_blocks_on_nodes_closed_under_them_leave_as_exported_with_a_warning():
+def slide_on_a_plane(hydrology="topmodel"):
     grid = plane((8, 30), 30.0, depth=0.0)
     ids = source(grid, (4, 8), (2, 6))
     grid.at_node["soil__depth"][ids > 0] = 1.0
-    slider = MDShallowLandslider(grid, release="sources")
+    slider = MDShallowLandslider(grid, release="sources", hydrology=hydrology)
     slider.run_one_step(5.0)
+    return grid, slider
+
+
+def close_three_nodes_under_the_slide(grid, slider):
+    """Close three nodes under the slide's blocks; return them and the soil on them (m3)."""
     (patch,) = slider._patches
     under = patch.nodes_under(grid)
     closing = np.unique(under)[:3]
-    on_them = float(patch.volume_m3[np.isin(under, closing)].sum())
-    exported, n_blocks = slider.exported_volume, slider.n_blocks
     grid.status_at_node[closing] = grid.BC_NODE_IS_CLOSED
+    return closing, float(patch.volume_m3[np.isin(under, closing)].sum())
+
+
+def test_blocks_on_nodes_closed_under_them_leave_as_exported_with_a_warning():
+    grid, slider = slide_on_a_plane()
+    exported, n_blocks = slider.exported_volume, slider.n_blocks
+    closing, on_them = close_three_nodes_under_the_slide(grid, slider)
     with pytest.warns(UserWarning, match=r"stand on nodes closed since they got there"):
         slider.run_one_step(1.0)
     assert on_them > 0
@@ -141,6 +151,35 @@ def test_blocks_on_nodes_closed_under_them_leave_as_exported_with_a_warning():
     assert (grid.at_node["soil__depth"][closing] == 0).all()
     for patch in slider._patches:
         assert not np.isin(patch.nodes_under(grid), closing).any()
+
+
+def test_soil_removed_where_nodes_are_closed_under_a_slide_is_an_external_removal():
+    # as jobs.load_dem does for nodata: closed, and no soil; it was booked both as exported
+    # and as a removal with nothing to take
+    grid, slider = slide_on_a_plane()
+    exported = slider.exported_volume
+    closing, on_them = close_three_nodes_under_the_slide(grid, slider)
+    grid.at_node["soil__depth"][closing] = 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        slider.run_one_step(1.0)
+    assert slider.exported_volume == exported
+    assert slider.external_soil_volume == pytest.approx(-on_them, rel=1e-12)
+    assert slider._ledger.unbooked_m3 == 0.0
+    assert volume(grid, slider) - slider.external_soil_volume == pytest.approx(1600.0)
+
+
+@pytest.mark.parametrize("hydrology", ["topmodel", "paper"])
+def test_blocks_do_not_walk_onto_nodes_closed_ahead_of_them(hydrology):
+    grid, slider = slide_on_a_plane(hydrology)
+    (patch,) = slider._patches
+    X, _ = patch.map_positions()
+    column = int(X.max() // DX) + 2
+    ahead = np.flatnonzero(grid.node_x // DX == column)
+    grid.status_at_node[ahead] = grid.BC_NODE_IS_CLOSED
+    slider.run_one_step(3.0)
+    for patch in slider._patches:
+        assert not np.isin(patch.nodes_under(grid), ahead).any()
 
 
 @pytest.mark.parametrize("kept_up", [False, True])
@@ -159,7 +198,7 @@ def test_a_slope_field_left_as_the_slides_change_the_surface_is_warned_of(kept_u
         warnings.simplefilter("always")
         slider.run_one_step(1.0)
         slider.run_one_step(1.0)
-    stale = [w for w in caught if "has not changed while the slides changed" in str(w.message)]
+    stale = [w for w in caught if "has not changed while the surface did" in str(w.message)]
     assert len(stale) == (0 if kept_up else 1)
 
 

@@ -128,16 +128,31 @@ def test_rain_at_grid_is_saved_and_the_run_continues_bit_for_bit(tmp_path, rain)
     assert a.water_balance == c.water_balance
 
 
-def test_a_field_at_grid_of_more_than_one_value_fails_to_load(tmp_path):
+def test_fields_at_grid_of_any_shape_round_trip_and_text_is_left_out(tmp_path):
+    path = tmp_path / "state.nc"
+    slider = MDShallowLandslider(planar((8, 6)))
+    at_grid = {"a": 3.0, "b": (3.0, 4.0), "d": True}
+    for name, value in at_grid.items():
+        slider.grid.at_grid[name] = value
+    slider.grid.at_grid["note"] = "a string"
+    with pytest.warns(UserWarning, match="'note' at grid holds <U8 values, not numbers"):
+        slider.save(path)
+    loaded = MDShallowLandslider.load(path).grid
+    assert "note" not in loaded.at_grid.keys()
+    for name, value in at_grid.items():
+        assert np.array_equal(loaded.at_grid[name], value), name
+        assert np.asarray(loaded.at_grid[name]).dtype == np.asarray(value).dtype, name
+
+
+def test_a_field_at_grid_holding_no_numbers_fails_to_load(tmp_path):
     path = tmp_path / "state.nc"
     slider = MDShallowLandslider(planar((8, 6)))
     slider.grid.add_field("rainfall__flux", 30.0, at="grid")
     slider.save(path)
     with netCDF4.Dataset(path, "a") as nc:
-        nc["at_grid"].createDimension("other", 2)
-        nc["at_grid"].createVariable("two", "f8", ("other",))[:] = [1.0, 2.0]
+        nc["at_grid"].createVariable("words", str, ())[...] = "a string"
     st._seal(path)
-    with pytest.raises(ValueError, match="at_grid/two is float64 of shape"):
+    with pytest.raises(ValueError, match=r"at_grid/words holds .* values, not numbers"):
         MDShallowLandslider.load(path)
 
 

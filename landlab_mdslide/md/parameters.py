@@ -290,8 +290,8 @@ def warn_if_held(p):
 #: The paper preset (the defaults), under a name.
 PAPER = Parameters()
 
-#: The paper's lattice set to slide as one from its first steps: static friction below
-#: ``tan(slope_deg)`` dry and wet, dynamic friction below it once wet, no cohesion, a nearly
+#: The paper's lattice set to slide as one from its first steps: static and dynamic friction
+#: below ``tan(slope_deg)`` dry and wet (0.5 and 0.56 against 0.577), no cohesion, a nearly
 #: uniform surface (``friction_sd`` 0.005) and viscous drag 0.01. The kernels' benchmark
 #: (``benchmarks/bench_md.py``) and the tests of its thread counts run it.
 SLIDING = PAPER.replace(
