@@ -1126,6 +1126,16 @@ GUIDE = [
         "hollow's water on a few diagonal lines, MFD spreads it like the terrain",
     ),
     (
+        "Water",
+        "hydrology_substep_s",
+        "3600.0",
+        "s",
+        "numerical: the water table peaks hours to days after rain (τ = n z / K_s is 3–13 h "
+        "for 0.3–1.2 m of soil at the defaults)",
+        "a longer step is drained, screened and released in sub-steps that start this long "
+        "and double, so one long dry step sees the peak after a storm; None: one piece",
+    ),
+    (
         "Blocks and numerics",
         "youngs_modulus_pa",
         "5000000.0",
@@ -1784,7 +1794,7 @@ for ax, (values, label, kw) in zip(axes, panels):
     "~100–250 ns, so it grows with the number of blocks (the failing area × "
     "`blocks_per_cell`²), a smaller MD step and the seconds of sliding (long runout). The "
     "soil components cost little per year on this grid. CI runs the first 40 years "
-    "(about 5 s for the notebook); the full 1000 years take about 20 s on a 2-core machine, "
+    "(about 5 s for the notebook); the full 1000 years take about 30 s on a 2-core machine, "
     "most of it in the landslider's 350 storms and dry spells.\n\n"
     "### What to try next\n"
     "- Stronger roots (`cohesion_pa=5000`): does the hollow axis fail alone, and refill "
