@@ -412,7 +412,8 @@ class MDShallowLandslider(Component):
         ``flow__receiver_proportions``) when they are there, else a multiple-flow-direction
         FlowAccumulator (MFD, which resolves the convergence of hollows) run on a private
         copy of the grid. The water state of a step's end holds through the step
-        (implicit in time), so trigger times are resolved to the step. ``"paper"``: the
+        (implicit in time), so trigger times are resolved to the step (or its sub-step,
+        ``hydrology_substep_s``). ``"paper"``: the
         paper's reading, absorbed water only accumulates where it falls and blocks absorb it
         during the step (trigger times resolved to the block-model step).
     porosity : float
