@@ -2202,7 +2202,10 @@ class MDShallowLandslider(Component):
         new_depth = ledger.base_m + arrived
         slide_change = ledger.dissolved_change_m + arrived - left
         if o.update_topography:
-            at["topographic__elevation"] += slide_change - ledger.slide_change_m
+            # in place on the array: the field's own ``+=`` sets its shape, which NumPy 2.5
+            # deprecates (Landlab 2.11's FieldDataset.set_value)
+            elevation = at["topographic__elevation"]
+            elevation += slide_change - ledger.slide_change_m
         step_change = slide_change - ledger.slide_change_m
         ledger.slide_change_m = slide_change
         at["soil__depth"][:] = new_depth

@@ -464,7 +464,7 @@ print(f'hollow axis node {AXIS}: soil {grid.at_node["soil__depth"][AXIS]:.1f} m,
 hours = 0
 for duration_h, intensity in storms.yield_storm_interstorm_duration_intensity():
     for _ in range(max(1, int(round(duration_h)))):
-        grid.at_node['surface_water__depth'] += intensity * 1e-3  # mm/h over one hour, in m
+        grid.at_node['surface_water__depth'][:] += intensity * 1e-3  # mm/h over one hour, in m
         with np.errstate(divide='ignore', invalid='ignore'):
             infiltrate.run_one_step(3600.0)
         slider.run_one_step(3600.0)

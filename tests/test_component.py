@@ -127,7 +127,7 @@ def test_green_ampt_infiltration_drives_the_wetting():
     slider = MDShallowLandslider(grid, hydrology="paper")
     fs = []
     for _ in range(4):
-        grid.at_node["surface_water__depth"] += 0.02  # 20 mm of rain this hour
+        grid.at_node["surface_water__depth"][:] += 0.02  # 20 mm of rain this hour
         with np.errstate(divide="ignore", invalid="ignore"):
             infiltrate.run_one_step(3600.0)
         slider.run_one_step(3600.0)

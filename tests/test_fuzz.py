@@ -179,7 +179,7 @@ def check_accepted(grid, slider, start_volume):
 def mutate(grid, kind, factor, rng):
     """What "other components" do between two steps."""
     if kind == "scale":
-        grid.at_node["soil__depth"] *= factor
+        grid.at_node["soil__depth"][:] *= factor
     elif kind == "noise":
         core = grid.core_nodes
         grid.at_node["topographic__elevation"][core] += rng.normal(0.0, 0.05, core.size)
