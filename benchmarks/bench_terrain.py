@@ -1,6 +1,6 @@
 """Real terrain: MDShallowLandslider on the Mt. St. Helens DEM and a 1000 x 1000 catchment.
 
-Cases (``--cases``, default all three; ``a``/``b``/``c`` work as aliases):
+Cases (``--cases``, default all four; ``a``/``b``/``c``/``d`` work as aliases):
 
 * ``sources`` (a): the Mt. St. Helens 2021 landslide, released from its mapped source
   (``landslide_polygon.asc`` -> ``mass__wasting_id`` = 1 on the core nodes inside it) on the
@@ -11,7 +11,13 @@ Cases (``--cases``, default all three; ``a``/``b``/``c`` work as aliases):
   context only (nothing is calibrated), the cells the observed ``DEM_of_Difference.asc``
   changed by more than 0.5 m.
 * ``storm`` (b): the same DEM under 6 hours of 20 mm/h (hourly steps), ``release=
-  "unstable"``, the soil thinned on steep slopes (:data:`HELENS_SOIL`).
+  "unstable"``, the soil thinned on steep slopes (:data:`HELENS_SOIL`). Also the deposits:
+  the thickest on a node, the nodes with more than 5 m, and the steepest drop of the
+  surface from a node with more than 1 m to a neighbour (D8).
+* ``drain`` (d): the same DEM and soil, 4 h of 15 mm/h (:data:`HELENS_SHOWER`) and then a
+  dry spell: 5 days in hourly steps, in one step, and in one step without the hydrology's
+  sub-steps (``hydrology_substep_s=None``), and a dry year in one step with and without
+  them. The nodes failed after the rain and at the end of each run.
 * ``synthetic`` (c): a 1000 x 1000 ridge-and-valley catchment of 10 m cells
   (:func:`landlab_mdslide.synthetic.ridge_and_valley` with :data:`SYNTHETIC_TERRAIN`) under
   :data:`SYNTHETIC_STORM`, serially and again with ``client=`` on a 2-worker
@@ -69,13 +75,15 @@ from landlab_mdslide.md import BlockModel
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DATA = ROOT.parent / "shared" / "data" / "mt_st_helens_2021"
-CASES = ("sources", "storm", "synthetic")
-ALIASES = {"a": "sources", "b": "storm", "c": "synthetic"}
+CASES = ("sources", "storm", "synthetic", "drain")
+ALIASES = {"a": "sources", "b": "storm", "c": "synthetic", "d": "drain"}
 
 #: Case b's soil: 1.2 m up to 20 degrees, thinning linearly in tan(slope) to 0.3 m at 45
 #: degrees and steeper (Saulnier et al. 1997, ``terrain.thinned_soil_depth``).
 HELENS_SOIL = dict(depth_max_m=1.2, depth_min_m=0.3, slope_min_deg=20.0, slope_max_deg=45.0)
 HELENS_STORM = dict(rain_mm_per_hr=20.0, hours=6)
+#: Case d's shower, before its dry spells.
+HELENS_SHOWER = dict(rain_mm_per_hr=15.0, hours=4)
 #: Case c's landscape (keywords of ``ridge_and_valley``) and storm.
 SYNTHETIC_TERRAIN = dict(
     spacing=10.0, soil_max_m=1.5, soil_min_m=0.5, thin_from_deg=20.0, thin_to_deg=50.0
@@ -396,8 +404,12 @@ def _storm_steps(rain_mm_per_hr, hours):
     return [(3600.0, rain)] * hours
 
 
-def case_storm(data):
-    """(b) 6 h of 20 mm/h, release="unstable", soil thinned on steep slopes."""
+def _dry(grid):
+    grid.at_node["rainfall__flux"][:] = 0.0
+
+
+def _helens_thinned(data):
+    """The Mt. St. Helens DEM with :data:`HELENS_SOIL` and a rain field of 0."""
     from landlab_mdslide.jobs import load_dem
     from landlab_mdslide.terrain import thin_grid_soil
 
@@ -407,8 +419,39 @@ def case_storm(data):
         grid.add_zeros("rainfall__flux", at="node")
         return grid
 
-    grid, slider, _, row, sliding = run_case(
-        build, _storm_steps(**HELENS_STORM), release="unstable"
+    return build
+
+
+def deposit_figures(grid, z0):
+    """The thickest deposit on a node (m), the nodes with more than 5 m, and the steepest
+    drop of the surface (degrees) from a node with more than 1 m to one of its 8 neighbours."""
+    deposit = grid.at_node["landslide__cumulative_deposition"]
+    change = deposit - grid.at_node["landslide__cumulative_erosion"]
+    surface = (z0 + change).reshape(grid.shape)
+    ground = (np.asarray(grid.status_at_node) == grid.BC_NODE_IS_CORE).reshape(grid.shape)
+    thick = (deposit > 1.0).reshape(grid.shape) & ground
+    steepest = 0.0
+    rows, cols = grid.shape
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            if dr == dc == 0:
+                continue
+            here = (slice(max(-dr, 0), rows - max(dr, 0)), slice(max(-dc, 0), cols - max(dc, 0)))
+            there = (slice(max(dr, 0), rows + min(dr, 0)), slice(max(dc, 0), cols + min(dc, 0)))
+            drop = (surface[here] - surface[there]) / np.hypot(dr * grid.dy, dc * grid.dx)
+            drop = drop[thick[here] & ground[there]]
+            steepest = max(steepest, float(drop.max(initial=0.0)))
+    return {
+        "deposit_max_m": float(deposit.max()),
+        "deposit_nodes_over_5m": int((deposit > 5.0).sum()),
+        "deposit_steepest_drop_deg": float(np.degrees(np.arctan(steepest))),
+    }
+
+
+def case_storm(data):
+    """(b) 6 h of 20 mm/h, release="unstable", soil thinned on steep slopes."""
+    grid, slider, z0, row, sliding = run_case(
+        _helens_thinned(data), _storm_steps(**HELENS_STORM), release="unstable"
     )
     row.update(
         case="storm",
@@ -419,8 +462,36 @@ def case_storm(data):
         moved_m3=moved_m3(grid),
         soil_rule=HELENS_SOIL,
         storm=HELENS_STORM,
+        **deposit_figures(grid, z0),
         **(patch_steps(sliding) if sliding is not None else {}),
     )
+    return row
+
+
+def case_drain(data):
+    """(d) A shower, then a dry spell as hourly steps, one step, one step without sub-steps."""
+    shower = _storm_steps(**HELENS_SHOWER)
+    days, year, whole = 5 * 86400.0, 365.25 * 86400.0, {"hydrology_substep_s": None}
+    spells = (
+        ("5 days, hourly", [(3600.0, _dry)] * 120, {}),
+        ("5 days, one step", [(days, _dry)], {}),
+        ("5 days, one step, no sub-steps", [(days, _dry)], whole),
+        ("a year, one step", [(year, _dry)], {}),
+        ("a year, one step, no sub-steps", [(year, _dry)], whole),
+    )
+    after_rain = run_case(_helens_thinned(data), shower, release="unstable")[0]
+    row = {
+        "case": "drain",
+        "label": f"Mt. St. Helens, {HELENS_SHOWER['hours']} h of "
+        f"{HELENS_SHOWER['rain_mm_per_hr']:g} mm/h, then dry",
+        "failed_after_rain": failed_cells(after_rain),
+        "spells": [],
+    }
+    for label, spell, options in spells:
+        grid, _, _, figures, _ = run_case(
+            _helens_thinned(data), shower + spell, release="unstable", **options
+        )
+        row["spells"].append({"spell": label, "failed_cells": failed_cells(grid), **figures})
     return row
 
 
@@ -534,7 +605,20 @@ def _fmt(value, spec="", missing="-"):
     return missing if value is None else format(value, spec)
 
 
+def print_drain(row):
+    print(f"{row['label']}: {row['failed_after_rain']:,} cells failed after the rain", flush=True)
+    for spell in row["spells"]:
+        print(
+            f"  {spell['spell']}: {spell['failed_cells']:,} failed at the end; run "
+            f"{spell['run_s']:.2f} s (rain included)",
+            flush=True,
+        )
+
+
 def print_row(row):
+    if row["case"] == "drain":
+        print_drain(row)
+        return
     line = (
         f"{row['label']}: run {row['run_s']:.2f} s (of which bursts "
         f"{_fmt(row['burst_s'], '.2f')} s in {row['burst_rounds']} rounds, routing "
@@ -587,6 +671,12 @@ def print_row(row):
             "and steeper (Saulnier et al. 1997)",
             flush=True,
         )
+        print(
+            f"  deposits: at most {row['deposit_max_m']:.1f} m on a node, "
+            f"{row['deposit_nodes_over_5m']} nodes over 5 m, surface drops of up to "
+            f"{row['deposit_steepest_drop_deg']:.0f} deg from a node over 1 m to a neighbour",
+            flush=True,
+        )
         if "patch_blocks" in row:
             print(
                 f"  largest patch seen sliding, {row['patch_blocks']:,} blocks: "
@@ -629,15 +719,15 @@ def main(argv=None):
     _warm_up()
     rows, skipped = [], []
     for case in cases:
-        if case in ("sources", "storm"):
+        helens = {"sources": case_sources, "storm": case_storm, "drain": case_drain}
+        if case in helens:
             missing = helens_missing(args.data)
             if missing:
                 message = f"case {case} skipped: {', '.join(missing)} not found in {args.data}"
                 print(message, flush=True)
                 skipped.append(message)
                 continue
-            found = case_sources(args.data) if case == "sources" else case_storm(args.data)
-            new = [found]
+            new = [helens[case](args.data)]
         else:
             new = case_synthetic((300, 300) if args.quick else (1000, 1000))
         for row in new:

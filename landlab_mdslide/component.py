@@ -932,10 +932,10 @@ class MDShallowLandslider(Component):
     def _step(self, dt):
         rate = self._water_rate(dt)
         depth = self._grid.at_node["soil__depth"]
-        status_changed = not np.array_equal(self._grid.status_at_node, self._status_last)
-        # a removal where nodes were closed too comes out of the blocks there, as before
-        self._take_in_soil(depth, self._status_last if status_changed else None)
-        if status_changed:
+        # on the statuses of the last step: a removal where nodes were closed since comes out
+        # of the blocks standing there, as it would have before
+        self._take_in_soil(depth, self._status_last)
+        if not np.array_equal(self._grid.status_at_node, self._status_last):
             self._follow_status_change()
         self._warn_if_slope_field_is_stale()
         self._infiltration_last = self._infiltration_now()
@@ -958,7 +958,10 @@ class MDShallowLandslider(Component):
         return [*ends, start_s + dt]
 
     def _write_step_change(self, slide_change_before):
-        """Erosion and deposition over the whole step, its sub-steps together."""
+        """Erosion and deposition over the whole step, its sub-steps together.
+
+        As BedrockLandslider's ``landslide__erosion`` and ``landslide__deposition``.
+        """
         at = self._grid.at_node
         step_change = self._ledger.slide_change_m - slide_change_before
         at["landslide__erosion"][:] = np.maximum(-step_change, 0.0)
@@ -1652,9 +1655,11 @@ class MDShallowLandslider(Component):
         has (by more than 0.001 somewhere: slides with ``update_topography``, or another
         component) is stale.
         """
+        if "stale slope" in self._warned:
+            return
         last, now = self._slope_last, self._slope_field_and_gradient()
         self._slope_last = now
-        if "stale slope" in self._warned or now is None or last is None:
+        if now is None or last is None:
             return
         if not np.array_equal(now[0], last[0]):
             return  # kept up
@@ -1780,7 +1785,8 @@ class MDShallowLandslider(Component):
         finite = np.isfinite(grid.at_node["topographic__elevation"])
         kind = np.full(grid.number_of_nodes, cp.OUTLET, dtype=np.int64)
         kind[status == grid.BC_NODE_IS_CORE] = cp.GROUND
-        kind[(status == grid.BC_NODE_IS_CLOSED) | ~finite] = cp.WALL  # (valid_nodes: grid status)
+        # not ~self._valid(): that reads the grid's statuses, not ``status``
+        kind[(status == grid.BC_NODE_IS_CLOSED) | ~finite] = cp.WALL
         return cp.Terrain(
             tuple(grid.shape),
             grid.dx,
@@ -2206,13 +2212,10 @@ class MDShallowLandslider(Component):
             # deprecates (Landlab 2.11's FieldDataset.set_value)
             elevation = at["topographic__elevation"]
             elevation += slide_change - ledger.slide_change_m
-        step_change = slide_change - ledger.slide_change_m
         ledger.slide_change_m = slide_change
         at["soil__depth"][:] = new_depth
         ledger.written_m = new_depth.copy()
-        # over the last step, as BedrockLandslider's; and since the start
-        at["landslide__erosion"][:] = np.maximum(-step_change, 0.0)
-        at["landslide__deposition"][:] = np.maximum(step_change, 0.0)
+        # since the start (over the whole step: _write_step_change)
         at["landslide__cumulative_erosion"][:] = np.maximum(-slide_change, 0.0)
         at["landslide__cumulative_deposition"][:] = np.maximum(slide_change, 0.0)
         self._write_factor_of_safety()

@@ -113,16 +113,20 @@ def write_state(component, path):
         raise
 
 
+def _stored(dims, values):
+    """Return a field as a variable: booleans as int8, ``is_bool`` set (netCDF has no bool)."""
+    is_bool = values.dtype == bool
+    return dims, values.astype(np.int8) if is_bool else values, {"is_bool": int(is_bool)}
+
+
+def _restored(var):
+    """Return a field's values from its variable (a copy; booleans back from int8)."""
+    return var.values.astype(bool) if var.attrs.get("is_bool") else var.values.copy()
+
+
 def _write_groups(component, path):
     grid = component.grid
-    fields = {}
-    for name in grid.at_node:
-        values = grid.at_node[name]
-        fields[name] = (
-            "node",
-            values.astype(np.int8) if values.dtype == bool else values,
-            {"is_bool": int(values.dtype == bool)},
-        )
+    fields = {name: _stored("node", grid.at_node[name]) for name in grid.at_node}
     fields["status_at_node"] = ("node", np.asarray(grid.status_at_node))
     grid_ds = xr.Dataset(
         fields,
@@ -203,13 +207,7 @@ def _at_grid_fields(grid):
                 stacklevel=4,
             )
             continue
-        dims = tuple(f"{name}__axis_{k}" for k in range(values.ndim))
-        is_bool = values.dtype == bool
-        fields[name] = (
-            dims,
-            values.astype(np.int8) if is_bool else values,
-            {"is_bool": int(is_bool)},
-        )
+        fields[name] = _stored(tuple(f"{name}__axis_{k}" for k in range(values.ndim)), values)
     return fields
 
 
@@ -638,19 +636,12 @@ def _build(cls, nc):
     for name in g.data_vars:
         if name == "status_at_node":
             continue
-        values = g[name].values
         # a copy: add_field keeps the array it is given, and the constructor writes some
         # fields in place (the factor of safety), which would overwrite the saved values
-        grid.add_field(
-            name,
-            values.astype(bool) if g[name].attrs.get("is_bool") else values.copy(),
-            at="node",
-            clobber=True,
-        )
+        grid.add_field(name, _restored(g[name]), at="node", clobber=True)
     if "at_grid" in nc.groups:
         for name, var in _open_group(nc, "at_grid").data_vars.items():
-            values = var.values.astype(bool) if var.attrs.get("is_bool") else var.values.copy()
-            grid.add_field(name, values, at="grid")
+            grid.add_field(name, _restored(var), at="grid")
     c = _open_group(nc, "component")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # it warned when it was made
@@ -706,6 +697,5 @@ def _build(cls, nc):
     # the fields are the saved ones, not recomputed by the constructor
     for name in g.data_vars:
         if name != "status_at_node":
-            values = g[name].values
-            grid.at_node[name][:] = values.astype(bool) if g[name].attrs.get("is_bool") else values
+            grid.at_node[name][:] = _restored(g[name])
     return component
