@@ -72,6 +72,47 @@ _LOOKS_LIKE_OTHER_UNITS = {
     "soil__internal_friction_angle": (math.pi / 2, "degrees", "radians", math.degrees(1.0)),
     "soil__mode_total_cohesion": (50.0, "Pa", "kPa", 1000.0),
 }
+#: The values each input field may take: field -> (the test, the rule as said, whether a
+#: step reads the field with these options, whether the constructor does). NaN and inf are
+#: refused before these, at construction and at every step, and so is a negative value of
+#: any field. A value that breaks a rule otherwise (a zero density or conductivity: no soil
+#: has it, but Landlab's component check builds every component on all-zero inputs) is
+#: refused at a step that reads the field, on every node (a slide may bring soil onto any
+#: of them), and at construction only where the constructor reads it: on the nodes that
+#: hold soil, for the factor of safety it writes (the density, the friction angle) and the
+#: antecedent water (the conductivity, under ``hydrology="topmodel"`` with a recharge).
+_VALUE_RULES = {
+    "soil__depth": (lambda v: v >= 0, "must be >= 0", None, None),
+    "topographic__slope": (
+        lambda v: v >= 0,
+        "must be a tangent >= 0 (slope below 90 degrees)",
+        None,
+        None,
+    ),
+    "rainfall__flux": (lambda v: v >= 0, "must be >= 0", None, None),
+    "soil_water_infiltration__depth": (lambda v: v >= 0, "must be >= 0", None, None),
+    "soil__density": (
+        lambda v: (v >= _SOIL_DENSITY_RANGE[0]) & (v <= _SOIL_DENSITY_RANGE[1]),
+        "must lie in [{:g}, {:g}] kg/m3 (a soil's bulk density; g/cm3 times 1000)".format(
+            *_SOIL_DENSITY_RANGE
+        ),
+        None,
+        None,
+    ),
+    "soil__internal_friction_angle": (
+        lambda v: (v >= 0) & (v < 90),
+        "must lie in [0, 90) degrees",
+        None,
+        None,
+    ),
+    "soil__mode_total_cohesion": (lambda v: v >= 0, "must be >= 0", None, None),
+    "soil__saturated_hydraulic_conductivity": (
+        lambda v: v > 0,
+        "must be > 0",
+        lambda o: o.hydrology == "topmodel",
+        lambda o: o.hydrology == "topmodel" and o.antecedent_recharge_mm_per_day > 0,
+    ),
+}
 #: Elevations that are nodata markers of common DEM formats, not ground.
 _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
@@ -1106,6 +1147,11 @@ class MDShallowLandslider(Component):
         the grid with another dtype or shape than they are declared with, or, at a step,
         missing (:meth:`_check_output_fields`). Raises :class:`ValueError` or
         :class:`~landlab.FieldError` naming the field and the bad value.
+
+        NaN, inf and negative values are refused always; a value outside a soil's range
+        (a density of 0) at a step that reads the field, and at construction only on the
+        nodes where the constructor reads it (:data:`_VALUE_RULES`): the component builds
+        on all-zero inputs, as Landlab's component check asks.
         """
         grid = self._grid
         self._check_output_fields(required=step)
@@ -1144,32 +1190,14 @@ class MDShallowLandslider(Component):
                 f"({int(nodata.sum())} nodes): close them first, e.g. "
                 f"grid.set_nodata_nodes_to_closed(z, {z[k].item()!r})"
             )
-        rules = {
-            "soil__depth": (lambda v: v >= 0, "must be >= 0"),
-            "topographic__slope": (
-                lambda v: v >= 0,
-                "must be a tangent >= 0 (slope below 90 degrees)",
-            ),
-            "rainfall__flux": (lambda v: v >= 0, "must be >= 0"),
-            "soil_water_infiltration__depth": (lambda v: v >= 0, "must be >= 0"),
-            "soil__density": (
-                lambda v: (v >= _SOIL_DENSITY_RANGE[0]) & (v <= _SOIL_DENSITY_RANGE[1]),
-                "must lie in [{:g}, {:g}] kg/m3 (a soil's bulk density; g/cm3 times 1000)".format(
-                    *_SOIL_DENSITY_RANGE
-                ),
-            ),
-            "soil__internal_friction_angle": (
-                lambda v: (v >= 0) & (v < 90),
-                "must lie in [0, 90) degrees",
-            ),
-            "soil__mode_total_cohesion": (lambda v: v >= 0, "must be >= 0"),
-            "soil__saturated_hydraulic_conductivity": (lambda v: v > 0, "must be > 0"),
-        }
-        for name, (ok, rule) in rules.items():
+        soil = np.asarray(grid.at_node["soil__depth"]) > 0
+        for name, (ok, rule, read_at_step, read_at_start) in _VALUE_RULES.items():
             values = self._field(name)
             if values is None:
                 continue
-            bad = ~ok(values)
+            read = read_at_step if step else read_at_start
+            read_at = (True if step else soil) if read is None or read(self._options) else False
+            bad = ~ok(values) & ((values < 0) | read_at)
             if bad.any():
                 k = int(np.flatnonzero(bad)[0])
                 raise ValueError(f"{name} {rule}: value {values[k].item()!r} at node {k}")

@@ -79,7 +79,7 @@ BAD_FIELDS = [
     ("soil__density", 0.0, ValueError, r"soil__density must lie in \[100, 5000\] kg/m3"),
     ("soil__internal_friction_angle", 95.0, ValueError, "must lie in \\[0, 90\\) degrees"),
     ("soil__mode_total_cohesion", -1.0, ValueError, "soil__mode_total_cohesion must be >= 0"),
-    ("soil__saturated_hydraulic_conductivity", 0.0, ValueError, "conductivity must be > 0"),
+    ("soil__saturated_hydraulic_conductivity", -1.0, ValueError, "conductivity must be > 0"),
     ("mass__wasting_id", -1, ValueError, "mass__wasting_id must be whole numbers >= 0"),
 ]
 
@@ -122,6 +122,51 @@ def test_construction_raises_the_message_of_run_one_step(field, value, error, ma
     with pytest.raises(error) as at_door:
         MDShallowLandslider(bad_grid(field, value))
     assert str(at_door.value) == str(at_step.value)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "options"),
+    [
+        ("soil__density", 0.0, {}),
+        ("soil__internal_friction_angle", 95.0, {}),
+        ("soil__saturated_hydraulic_conductivity", 0.0, {}),
+        ("soil__saturated_hydraulic_conductivity", 0.0, {"antecedent_recharge_mm_per_day": 5.0}),
+    ],
+)
+def test_a_value_no_soil_has_is_refused_where_and_when_it_is_read(field, value, options):
+    """A soil's range is checked where the constructor reads the field, and at every step on
+    every node; NaN, inf and negatives are refused always (BAD_FIELDS)."""
+    bare = 0  # a corner node: closed, no soil
+    grid = grid_with(field)
+    grid.at_node["soil__depth"][bare] = 0.0
+    grid.at_node[field][bare] = value
+    slider = MDShallowLandslider(grid, **options)  # nothing reads it where there is no soil
+    before = snapshot(grid)
+    with pytest.raises(ValueError, match=f"{field} must .* at node {bare}"):
+        slider.run_one_step(600.0)  # a step may bring soil there
+    assert_unchanged(before, grid)
+    grid = grid_with(field)
+    grid.at_node[field][7] = value  # under soil
+    before = snapshot(grid)
+    read_at_start = field != "soil__saturated_hydraulic_conductivity" or options
+    if read_at_start:  # the start's factor of safety, or its antecedent water
+        with pytest.raises(ValueError, match=f"{field} must .* at node 7"):
+            MDShallowLandslider(grid, **options)
+        assert_unchanged(before, grid)
+    else:  # no antecedent water: the conductivity is first read at a step
+        slider = MDShallowLandslider(grid, **options)
+        with pytest.raises(ValueError, match=f"{field} must be > 0: value 0.0 at node 7"):
+            slider.run_one_step(600.0)
+
+
+def test_the_conductivity_is_not_read_without_topmodel():
+    grid = grid_with("soil__saturated_hydraulic_conductivity")
+    grid.at_node["soil__saturated_hydraulic_conductivity"][7] = 0.0
+    slider = MDShallowLandslider(grid, hydrology="paper")
+    slider.run_one_step(600.0)
+    grid.at_node["soil__saturated_hydraulic_conductivity"][7] = -1.0  # negative: refused always
+    with pytest.raises(ValueError, match="conductivity must be > 0: value -1.0 at node 7"):
+        slider.run_one_step(600.0)
 
 
 @pytest.mark.parametrize(

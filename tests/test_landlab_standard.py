@@ -1,7 +1,8 @@
 """Landlab's own component checks (tests/components/test_components.py), for this class.
 
-Landlab's test file is not installed with the package, so its seven checks are restated here
-as Landlab writes them, plus ``landlab.cmd.landlab._validate_component``.
+Landlab's test file is not installed with the package, so its checks are restated here as
+Landlab writes them (its input fields as zeros, no value substituted), plus
+``landlab.cmd.landlab._validate_component``.
 """
 
 import numpy as np
@@ -21,25 +22,57 @@ def test_component_info_unit_agnostic():
     assert Comp._unit_agnostic in (True, False)
 
 
-#: Inputs for which zero is not a valid value: the constructor refuses them, as Landlab's own
-#: check skips components that cannot be built on all-zero inputs; these get ones instead.
-#: Inputs whose zeros the component refuses, with a value it takes.
-NONZERO_INPUTS = {"soil__density": 1800.0, "soil__saturated_hydraulic_conductivity": 1.0}
+def _add_input_fields_to_grid(cls, grid):
+    """Every input field, optional ones included, as zeros: Landlab's own helper, restated.
+
+    Landlab's ``test_component_output_fields`` builds each component of
+    ``landlab.components.COMPONENTS`` on a 10 x 10 raster with these fields and nothing
+    else (at grid: ``grid.at_grid[name] = np.array(0, dtype=dtype)``), substituting no
+    value; it skips only components it names in its ``_EXCLUDE_COMPONENTS`` (profilers,
+    parcel initialisers, Lithology and a few others), none of them for refusing zeros.
+    """
+    for name, meta in cls._info.items():
+        if meta["intent"].startswith("in"):
+            at = cls.var_loc(name)
+            dtype = cls.var_type(name)
+            if at == "grid":
+                grid.at_grid[name] = np.array(0, dtype=dtype)
+            else:
+                grid.add_zeros(name, at=at, dtype=dtype)
+    return grid
 
 
 def test_component_output_fields():
-    grid = RasterModelGrid((10, 10))
-    for name, meta in Comp._info.items():
-        if meta["intent"].startswith("in"):
-            at = meta["mapping"]
-            fill = NONZERO_INPUTS.get(name, 0)
-            grid.add_field(name, np.full(grid.size(at), fill, dtype=meta["dtype"]), at=at)
-    Comp(grid)
+    grid = _add_input_fields_to_grid(Comp, RasterModelGrid((10, 10)))
+    with pytest.warns(UserWarning, match="is used instead of"):  # zero fields, not keywords
+        Comp(grid)
     for name, meta in Comp._info.items():
         if meta["intent"].endswith("out") and not meta["optional"]:
             at = meta["mapping"]
             assert name in grid[at], name
             assert grid[at][name].dtype == meta["dtype"], name
+
+
+def test_a_step_on_all_zero_inputs_names_the_density_and_changes_nothing():
+    """Zeros build (nothing reads the density of soil that is not there), but no step runs
+    on a soil of no density: a slide may bring soil onto any node."""
+    grid = _add_input_fields_to_grid(Comp, RasterModelGrid((10, 10)))
+    with pytest.warns(UserWarning, match="is used instead of"):
+        slider = Comp(grid)
+    before = {
+        (at, name): np.array(grid[at][name], copy=True)
+        for at in ("node", "grid")
+        for name in grid[at]
+    }
+    with pytest.raises(
+        ValueError, match=r"soil__density must lie in \[100, 5000\] kg/m3.* 0\.0 at"
+    ):
+        slider.run_one_step(3600.0)
+    after = {(at, name): grid[at][name] for at in ("node", "grid") for name in grid[at]}
+    assert before.keys() == after.keys()
+    for key, values in before.items():
+        assert np.array_equal(values, after[key], equal_nan=True), key
+    assert slider.time == 0.0
 
 
 def test_component_info_missing_and_unknown_attrs():
