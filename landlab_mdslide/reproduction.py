@@ -214,6 +214,16 @@ def _try_fit(samples, kind):
             return None
 
 
+def _degenerate(fit):
+    """1.0 for a degenerate fit, 0.0 for a sound one, NaN for none (too few samples)."""
+    return math.nan if fit is None else float(fit.degenerate)
+
+
+def _sound(fit):
+    """Tell whether the histogram determines the fit's coefficients (a fit, not degenerate)."""
+    return fit is not None and not fit.degenerate
+
+
 def _member_numbers(member, window, dt):
     """Measure what the paper measures on one member's window (a flat dict of numbers)."""
     if int(member.first_trigger_step) < 0:
@@ -232,7 +242,8 @@ def _member_numbers(member, window, dt):
         ),
     }
     fit = _try_fit(gaps, "power_law")
-    out["b_hist"] = fit.coefficients["b"] if fit else math.nan
+    out["hist_degenerate"] = _degenerate(fit)
+    out["b_hist"] = fit.coefficients["b"] if _sound(fit) else math.nan
     out["r2_hist"] = fit.goodness["r2"] if fit else math.nan
     out["n_bins"] = int(fit.x.size) if fit else 0
     geometric = _try_fit(gaps, "exponential")  # the rival law of whole-number gaps
@@ -249,8 +260,9 @@ def _member_numbers(member, window, dt):
         samples = _ke_samples(rec, definition)
         for kind in an.distributions.KINDS:
             fit = _try_fit(samples, kind)
+            out[f"ke_{definition}_{kind}_degenerate"] = _degenerate(fit)
             out[f"ke_{definition}_{kind}_r2"] = fit.goodness["r2"] if fit else math.nan
-            if fit is not None and kind == "gaussian":
+            if _sound(fit) and kind == "gaussian":
                 for name in ("a1", "b1", "c1"):
                     out[f"ke_{definition}_gaussian_{name}"] = fit.coefficients[name]
     return out
@@ -296,7 +308,7 @@ def _bounds(key):
         "max_mean_speed",
         "xmin_mle",
         "exp_beats_power",
-    ) or key.endswith("_a1"):
+    ) or key.endswith(("_a1", "_degenerate")):
         return (0.0, math.inf)
     return (-math.inf, math.inf)
 
@@ -386,7 +398,7 @@ def _ci(entry, key, fmt="{:.3g}"):
     """``mean [low, high]`` of an aggregated number; ``—`` if there is none.
 
     ``(n = k)`` follows when fewer members than the ensemble's give the number (a fit that
-    did not converge on the others).
+    did not converge on the others, or was degenerate).
     """
     e = entry.get(key)
     if not e or not np.isfinite(e["mean"]):
@@ -406,6 +418,11 @@ def _range(entry, key, fmt="{:.0f}"):
 
 def _count(entry, key):
     return int(sum(v == 1.0 for v in entry[key]["values"]))
+
+
+def _fitted(entry, definition, kind="gaussian"):
+    """How many members had enough samples for a ``kind`` fit of the ``definition`` KE."""
+    return int(entry[f"ke_{definition}_{kind}_degenerate"]["n"])
 
 
 def _case(table, reading="force", rule="rest", mu=0.0, window=WINDOW_STEPS):
@@ -484,7 +501,10 @@ def _report_tables(table):
             f"{PAPER_TABLE1['gaussian'][k]:.4g} / {_ci(c, f'ke_{definition}_gaussian_{k}')}"
             for k in ("a1", "b1", "c1")
         ]
-        rows.append(f"| {definition} | " + " | ".join(cells) + " |")
+        degenerate = (
+            f"{_count(c, f'ke_{definition}_gaussian_degenerate')} of {_fitted(c, definition)}"
+        )
+        rows.append(f"| {definition} | " + " | ".join(cells) + f" | {degenerate} |")
     lines["gauss"] = "\n".join(rows)
     rows = []
     for rule in BOND_RULES:
@@ -914,7 +934,11 @@ ensemble of {n} seeds ({seeds}) run through `run_ensemble` (on Dask with `--sche
 `--workers`; same numbers). Every number below is the ensemble mean with its 95 % confidence
 interval (Student t over the seeds, clipped to the range the quantity can take) in brackets;
 ranges over the seeds in parentheses; `(n = k)` where only k seeds give the number (a fit
-that did not converge on the others). All
+that did not converge on the others; for coefficients, also one that was degenerate: least
+squares ended on coefficients the histogram does not determine, such as a Gaussian peaked
+far outside the data with an amplitude of 10¹⁹, which `analysis.fit_distribution` flags and
+this report leaves out; its R-square, what the law's best approach to the histogram achieves,
+is kept). All
 numbers are also in `numbers.json` beside the figures. The paper does not list all of its
 parameters and reports single runs, so this checks its *qualitative* claims with our preset;
 its values stand beside ours for reference.
@@ -990,11 +1014,11 @@ law fits best.
 |---|---|---|---|---|---|---|---|---|
 {table1}
 
-Gaussian coefficients at μ = 0.05, paper / ours (`a1 exp(−((x − b1)/c1)²)`; our energies are
+Gaussian coefficients at μ = 0.05, paper / ours (`a1 exp(−(x − b1)²/c1)`, eq. int6; our energies are
 in the preset's units, so only the shapes compare):
 
-| definition | a1 | b1 | c1 |
-|---|---|---|---|
+| definition | a1 | b1 | c1 | degenerate fits (left out) |
+|---|---|---|---|---|
 {gauss}
 
 ![KE increments]({fig[ke_increments.png]})

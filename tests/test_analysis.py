@@ -1,3 +1,5 @@
+import re
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -27,6 +29,34 @@ def test_gaussian_fit_recovers_mean_and_variance(rng):
     assert fit.coefficients["b1"] == pytest.approx(25.26, abs=0.03)
     assert fit.coefficients["c1"] == pytest.approx(2 * 1.4**2, rel=0.03)  # c1 = 2 sigma^2
     assert fit.goodness["r2"] > 0.99
+
+
+def test_sound_fits_are_not_degenerate_and_carry_standard_errors(rng):
+    for kind, samples in [
+        ("gaussian", rng.normal(25.26, 1.4, N)),
+        ("lognormal", rng.lognormal(2.9, 0.5, N)),
+        ("exponential", rng.exponential(6.0, N)),
+        ("power_law", 1.0 + rng.pareto(1.5, N)),
+    ]:
+        fit = fit_distribution(samples, kind)
+        assert not fit.degenerate and fit.reason == "", kind
+        assert set(fit.standard_errors) == set(fit.coefficients), kind
+        assert all(np.isfinite(v) and v > 0 for v in fit.standard_errors.values()), kind
+
+
+@pytest.mark.parametrize(
+    ("samples", "reason"),
+    [
+        # a decaying histogram: the Gaussian's peak is fitted beyond its first bin
+        (np.random.default_rng(0).exponential(1.0, 1000), "the peak b1 = .* lies outside"),
+        # one value and a few outliers: a spike narrower than its bin
+        (np.r_[np.zeros(500), np.linspace(-1.0, 1.0, 11)], "narrower than a bin"),
+    ],
+)
+def test_a_gaussian_the_histogram_does_not_determine_is_degenerate(samples, reason):
+    fit = fit_distribution(samples, "gaussian", bins=12)
+    assert fit.degenerate
+    assert re.search(reason, fit.reason), fit.reason
 
 
 def test_lognormal_fit_is_a_gaussian_of_the_logs(rng):

@@ -13,9 +13,32 @@ from landlab_mdslide.md import PAPER
 DOCS = pathlib.Path(__file__).parents[1] / "docs"
 COMMITTED = DOCS / "reproduction.md"
 NUMBERS = DOCS / "reproduction" / "numbers.json"
-#: Fits (curve_fit, the MLE's optimiser) may move in the last digits between numpy and scipy
-#: versions; the simulations are the same bits (numba, one thread).
-RTOL, ATOL = 1e-3, 1e-9
+#: Each number of the report is compared at a tolerance that suits its conditioning, so that
+#: the test holds on any machine, not only the one that wrote numbers.json (bits are the same
+#: only for the same processor and build: numpy and scipy dispatch on the CPU's vector
+#: units). The simulations themselves (steps, counts, speeds, shifts: one thread, numba,
+#: no fast-math) came out the same to rtol 1e-9 on an Intel AVX-512 and an AMD AVX2 machine;
+#: a fit's goodness is flat at its optimum, so R-square is compared in absolute terms; a
+#: sound fit's coefficients at rtol 1e-3 (curve_fit's and the MLE's stopping rules); a
+#: degenerate fit has no coefficients (NaN) and must stay degenerate.
+SIMULATION = {"rtol": 1e-9, "atol": 0.0}
+GOODNESS = {"rtol": 0.0, "atol": 2e-3}
+COEFFICIENT = {"rtol": 1e-3, "atol": 0.0}
+#: Quantities that are fitted coefficients (the others are the simulation's, or R-squares).
+COEFFICIENTS = ("b_hist", "b_mle", "_a1", "_b1", "_c1", "t_failure", "alpha")
+
+
+def _tolerance(path):
+    parts = [part.split("[")[0] for part in path.split("/")]
+    quantity = next(part for part in reversed(parts) if part not in _STATISTICS)
+    if "r2" in quantity:
+        return GOODNESS
+    if quantity.startswith(COEFFICIENTS) or quantity.endswith(COEFFICIENTS):
+        return COEFFICIENT
+    return SIMULATION
+
+
+_STATISTICS = ("mean", "low", "high", "n", "min", "max", "values")
 
 
 def _compare(new, old, path="numbers"):
@@ -28,11 +51,32 @@ def _compare(new, old, path="numbers"):
         for k, (a, b) in enumerate(zip(new, old, strict=True)):
             _compare(a, b, f"{path}[{k}]")
     elif isinstance(old, float) and math.isnan(old):
-        assert isinstance(new, float) and math.isnan(new), path
+        assert isinstance(new, float) and math.isnan(new), (path, new, old)
+    elif "/ke_best/" in path:  # argmax over R-squares: a near-tie may go either way
+        assert abs(new - old) <= 1, (path, new, old)
     elif isinstance(old, int | float) and not isinstance(old, bool):
-        assert np.isclose(new, old, rtol=RTOL, atol=ATOL), (path, new, old)
+        assert np.isclose(new, old, **_tolerance(path)), (path, new, old, _tolerance(path))
     else:
         assert new == old, path
+
+
+def test_a_degenerate_fit_of_the_committed_numbers_is_no_number():
+    """The committed report holds no coefficient of a degenerate fit (a Gaussian's a1 of
+    7.6e19 once stood in it, and came out 8.1e19 on another processor)."""
+    cases = json.loads(NUMBERS.read_text())["cases"]
+    checked = 0
+    for entry in cases.values():
+        counts = {"/".join(k.split("_")[:3]): v for k, v in entry.items() if "degenerate" in k}
+        for key, value in entry.items():
+            if not isinstance(value, dict) or not key.endswith(("_a1", "_b1", "_c1")):
+                continue
+            flags = counts["/".join(key.split("_")[:3])]["values"]
+            for coefficient, degenerate in zip(value["values"], flags, strict=True):
+                assert degenerate != 1.0 or math.isnan(coefficient), key
+                checked += degenerate == 1.0
+            finite = [v for v in value["values"] if math.isfinite(v)]
+            assert all(abs(v) < 1e6 for v in finite), (key, max(finite, key=abs))
+    assert checked > 0  # the report's ensembles do meet degenerate fits
 
 
 @pytest.mark.slow

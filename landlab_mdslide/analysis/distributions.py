@@ -42,14 +42,28 @@ number and ``bins`` is not given (a bin count asks for the continuous bins), and
 ``gaussian`` / ``lognormal`` range spans at most :data:`MAX_UNIT_BINS` integers; ``True``
 forces unit bins (whole numbers required, ``bins`` must be ``None``); ``False`` forces the
 continuous bins, which is how this module binned all data before.
+
+A fit the histogram does not determine is **degenerate** (``DistributionFit.degenerate``,
+with its ``reason``): least squares can end on a curve that matches a few bins by a
+coefficient without bound, e.g. the flank of a Gaussian peaked far outside the data with an
+amplitude of 10^19 where the counts are below 100. Such coefficients are not results, and
+they do not even reproduce: the same data give 7.6e19 on one processor and 8.1e19 on
+another. A fit is degenerate when its covariance is not finite or, for ``gaussian`` and
+``lognormal``, when its width ``c1`` is not positive, its peak ``b1`` lies outside the binned
+range (the data see a flank, on which height, centre and width trade off without bound), or
+the peak is narrower than a bin (one bin fixes only a product of height and width). Its
+goodness of fit is still what the law's best approach to the histogram achieves: well
+determined where the coefficients are not.
 """
 
 from __future__ import annotations
 
+import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import curve_fit
+from scipy.optimize import OptimizeWarning, curve_fit
 
 KINDS = ("gaussian", "lognormal", "exponential", "power_law")
 #: Most integer values a ``gaussian`` / ``lognormal`` unit-bin histogram may span.
@@ -146,6 +160,8 @@ class DistributionFit:
     >>> fit = fit_distribution(np.random.default_rng(1).exponential(2.0, 5000), "exponential")
     >>> fit.kind, sorted(fit.coefficients), sorted(fit.goodness), fit.discrete
     ('exponential', ['a', 'b'], ['adj_r2', 'r2', 'rmse', 'sse'], False)
+    >>> fit.degenerate, fit.reason
+    (False, '')
     >>> bool(np.allclose(fit.curve(fit.x), fit.y_fit))
     True
     """
@@ -157,6 +173,15 @@ class DistributionFit:
     y: np.ndarray
     y_fit: np.ndarray
     discrete: bool = False
+    #: Standard errors of the coefficients (square roots of the covariance's diagonal).
+    standard_errors: dict | None = None
+    #: Why the histogram does not determine the fit (module docstring); ``""`` if it does.
+    reason: str = ""
+
+    @property
+    def degenerate(self) -> bool:
+        """Whether the histogram does not determine the fit (see :attr:`reason`)."""
+        return bool(self.reason)
 
     def curve(self, x):
         """Evaluate the fitted curve at ``x`` (for ``lognormal``: ``x`` is ``log`` of the data)."""
@@ -223,8 +248,9 @@ def fit_distribution(samples, kind, bins=None, *, discrete=None):
     Returns
     -------
     DistributionFit
-        Coefficients by the paper's names (``a1, b1, c1`` or ``a, b``) and
-        :func:`goodness_of_fit` of the fit to the histogram.
+        Coefficients by the paper's names (``a1, b1, c1`` or ``a, b``), their standard
+        errors, :func:`goodness_of_fit` of the fit to the histogram, and whether the fit is
+        degenerate (module docstring): a degenerate fit's coefficients are not results.
 
     Raises
     ------
@@ -246,6 +272,14 @@ def fit_distribution(samples, kind, bins=None, *, discrete=None):
     >>> fit = fit_distribution(k, "power_law")
     >>> fit.discrete, round(fit.coefficients["b"], 1)
     (True, -1.5)
+
+    A Gaussian fitted to exponential samples sees only a flank: its peak lies outside the
+    data, and its coefficients are not results.
+
+    >>> fit = fit_distribution(np.random.default_rng(0).exponential(1.0, 1000), "gaussian",
+    ...                        bins=12)
+    >>> fit.degenerate, fit.reason.split(" = ")[0]
+    (True, 'the peak b1')
     """
     if kind not in KINDS:
         raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
@@ -257,17 +291,44 @@ def fit_distribution(samples, kind, bins=None, *, discrete=None):
     if kind == "power_law":  # fit in log space for the start, then in linear space (MATLAB)
         b, log_a = np.polyfit(np.log(x), np.log(y), 1)
         p0 = (np.exp(log_a), b)
-    popt, _ = curve_fit(model, x, y, p0=p0, maxfev=20000)
+    with warnings.catch_warnings():  # a covariance that cannot be estimated: degenerate
+        warnings.simplefilter("ignore", OptimizeWarning)
+        popt, pcov = curve_fit(model, x, y, p0=p0, maxfev=20000)
     y_fit = model(x, *popt)
+    names = _NAMES[kind]
+    with np.errstate(invalid="ignore"):
+        errors = np.sqrt(np.diag(pcov))
     return DistributionFit(
         kind,
-        dict(zip(_NAMES[kind], map(float, popt), strict=True)),
+        dict(zip(names, map(float, popt), strict=True)),
         goodness_of_fit(y, y_fit, len(popt)),
         x,
         y,
         y_fit,
         unit,
+        dict(zip(names, map(float, errors), strict=True)),
+        _degeneracy(kind, popt, pcov, x),
     )
+
+
+def _degeneracy(kind, popt, pcov, x):
+    """Why the histogram at ``x`` does not determine the fit ``popt`` (``""`` if it does)."""
+    if not (np.isfinite(popt).all() and np.isfinite(pcov).all()):
+        return "the covariance of the coefficients is not finite"
+    if kind not in ("gaussian", "lognormal"):
+        return ""
+    centre, width = float(popt[1]), float(popt[2])
+    spacing = float(np.min(np.diff(x))) if x.size > 1 else 0.0
+    low, high = float(x.min()) - 0.5 * spacing, float(x.max()) + 0.5 * spacing
+    if width <= 0:
+        return f"the width c1 = {width:.4g} is not positive"
+    if not low <= centre <= high:
+        return f"the peak b1 = {centre:.4g} lies outside the histogram [{low:.4g}, {high:.4g}]"
+    if math.sqrt(width / 2.0) < 0.5 * spacing:
+        return (
+            f"the peak (sigma {math.sqrt(width / 2.0):.4g}) is narrower than a bin ({spacing:.4g})"
+        )
+    return ""
 
 
 def _histogram(samples, kind, bins, discrete):
