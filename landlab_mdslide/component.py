@@ -113,6 +113,9 @@ _VALUE_RULES = {
         lambda o: o.hydrology == "topmodel" and o.antecedent_recharge_mm_per_day > 0,
     ),
 }
+#: A ``topographic__slope`` that looks like radians is told from tangents on the core nodes
+#: steeper than this (degrees): there a tangent exceeds its angle by more than 2.4 %.
+RADIANS_CHECK_FROM_DEG = 15.0
 #: Elevations that are nodata markers of common DEM formats, not ground.
 _NODATA_MARKERS = (-9999.0, -32768.0, -32767.0, -3.4028234663852886e38)
 #: Block-model steps a burst may take while blocks move, between two looks at the blocks
@@ -849,6 +852,7 @@ class MDShallowLandslider(Component):
         self._write_water()
         self._warn_if_unstable_at_start()
         self._slope_last = self._slope_field_and_gradient()  # the stale-slope warning's
+        self._warn_if_slope_looks_like_radians(self._slope_last)
         self._status_last = np.array(grid.status_at_node)  # to see changes between steps
 
     # ----------------------------------------------------------- properties
@@ -1675,19 +1679,53 @@ class MDShallowLandslider(Component):
         dzdx, dzdy = self._gradient()
         return np.array(given, dtype=float), np.hypot(dzdx, dzdy)
 
+    def _warn_if_slope_looks_like_radians(self, slope_and_gradient):
+        """Warn once of a ``topographic__slope`` that holds angles in radians, not tangents.
+
+        Landlab's ``calc_slope_at_node`` returns the angle; read as a tangent it makes every
+        slope gentler (30 degrees would be 27.6), and a storm that fails hundreds of nodes
+        fails none. The signature: on the core nodes steeper than
+        :data:`RADIANS_CHECK_FROM_DEG` by the surface's gradient, the field matches the
+        arctangent of the gradient, and falls short of the gradient itself, by far more.
+        """
+        if slope_and_gradient is None or "radians slope" in self._warned:
+            return
+        given, gradient = (values[self._grid.core_nodes] for values in slope_and_gradient)
+        steep = (gradient > math.tan(math.radians(RADIANS_CHECK_FROM_DEG))) & (given > 0)
+        if steep.sum() < 10:
+            return  # too few steep nodes to tell an angle from a tangent
+        as_tangent = float(np.median(np.log(given[steep] / gradient[steep])))
+        as_angle = float(np.median(np.log(given[steep] / np.arctan(gradient[steep]))))
+        if not (as_tangent < -0.02 and abs(as_angle) < abs(as_tangent) / 4):
+            return
+        self._warned.add("radians slope")
+        warnings.warn(
+            "MDShallowLandslider: the grid field topographic__slope looks like angles in "
+            "radians (Landlab's calc_slope_at_node returns those): at the "
+            f"{int(steep.sum())} core nodes steeper than {RADIANS_CHECK_FROM_DEG:g} degrees it "
+            f"is {100 * (1 - math.exp(as_tangent)):.1f} % below the tangent of the surface's "
+            f"gradient and within {100 * abs(math.expm1(as_angle)):.2f} % of its angle, but "
+            "it is read as a tangent, which makes every slope gentler: store np.tan(slope), "
+            "or remove the field to use the surface's gradient",
+            UserWarning,
+            stacklevel=caller_stacklevel(),
+        )
+
     def _warn_if_slope_field_is_stale(self):
         """Warn once when a given ``topographic__slope`` stays as the surface changes under it.
 
         The field replaces the surface's gradient wherever it is given, and nothing updates
         it: a field that has not changed since the last step while the surface's gradient
         has (by more than 0.001 somewhere: slides with ``update_topography``, or another
-        component) is stale.
+        component) is stale. A field added or changed since looks like radians is warned
+        of too (:meth:`_warn_if_slope_looks_like_radians`).
         """
-        if "stale slope" in self._warned:
+        if {"stale slope", "radians slope"} <= self._warned:
             return
         last, now = self._slope_last, self._slope_field_and_gradient()
         self._slope_last = now
-        if now is None or last is None:
+        self._warn_if_slope_looks_like_radians(now)
+        if now is None or last is None or "stale slope" in self._warned:
             return
         if not np.array_equal(now[0], last[0]):
             return  # kept up

@@ -439,3 +439,31 @@ def test_a_run_with_no_water_field_warns_once_and_names_a_look_alike():
         slider.run_one_step(60.0)  # once
         sources_only = sources()
         MDShallowLandslider(sources_only, release="sources").run_one_step(10.0)
+
+
+def test_a_slope_field_in_radians_is_warned_of():
+    """Landlab's calc_slope_at_node returns angles; read as tangents, a storm that fails
+    hundreds of nodes on this hillslope failed none, in silence."""
+    from landlab_mdslide.synthetic import hillslope_hollow
+
+    grid = hillslope_hollow()
+    z = grid.at_node["topographic__elevation"]
+    grid.add_field("topographic__slope", grid.calc_slope_at_node(z), at="node")
+    with pytest.warns(UserWarning, match="topographic__slope looks like angles in radians"):
+        MDShallowLandslider(grid)
+    grid.at_node["topographic__slope"][:] = np.tan(grid.at_node["topographic__slope"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # tangents: no word
+        MDShallowLandslider(grid)
+
+
+def test_a_slope_field_in_radians_added_later_is_warned_of_at_the_step():
+    from landlab_mdslide.synthetic import hillslope_hollow
+
+    grid = hillslope_hollow()
+    grid.add_zeros("rainfall__flux", at="node")
+    slider = MDShallowLandslider(grid)
+    z = grid.at_node["topographic__elevation"]
+    grid.add_field("topographic__slope", grid.calc_slope_at_node(z), at="node")
+    with pytest.warns(UserWarning, match="looks like angles in radians"):
+        slider.run_one_step(60.0)
