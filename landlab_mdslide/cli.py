@@ -9,6 +9,7 @@
 from __future__ import annotations
 
 import argparse
+import difflib
 import math
 import os
 import pathlib
@@ -22,6 +23,13 @@ CONNECT_TIMEOUT_S = 5
 #: ``mdslide run --soil-min-depth``: the soil thins between these slopes (degrees), as in
 #: ``benchmarks/bench_terrain.py``'s storm on the Mt. St. Helens DEM.
 THIN_FROM_DEG, THIN_TO_DEG = 20.0, 45.0
+#: ``mdslide run --dem``: the soil depth (m) and the depth it thins to on steep slopes, so
+#: that the default start is not already failing: on the Mt. St. Helens DEM a uniform 1 m
+#: is unstable dry at 545 core nodes, thinned to 0.3 m at none; and the antecedent recharge
+#: of the built-in hillslope (mm/day), 0 on a DEM (0.15 failed 263 nodes of that thinned
+#: soil before any rain; 0.05, 21).
+DEM_SOIL_DEPTH_M, DEM_SOIL_MIN_DEPTH_M = 1.0, 0.3
+HILLSLOPE_RECHARGE_MM_PER_DAY = 0.15
 
 #: ``host:port`` or ``tcp://host:port`` (also tls, ucx, ws, wss; ``[::1]`` for IPv6 hosts).
 _ADDRESS = re.compile(r"(?:(?:tcp|tls|ucx|wss?)://)?(?:\[[0-9A-Fa-f:.]+\]|[\w.-]+):(\d{1,5})")
@@ -155,29 +163,171 @@ def _run(args) -> int:
     from . import jobs
     from .synthetic import hollowed_hillslope
 
-    if args.soil_min_depth is not None and not args.dem:
-        raise ValueError("--soil-min-depth thins the soil of a --dem; give one")
+    for given, name in ((args.soil_min_depth, "--soil-min-depth"), (args.sources, "--sources")):
+        if given is not None and not args.dem:
+            raise ValueError(f"{name} is for a --dem; give one")
+    depth_raster = args.soil_depth is not None and not isinstance(args.soil_depth, float)
+    if depth_raster and not args.dem:
+        raise ValueError("--soil-depth as a raster is for a --dem; give one")
+    options = _component_options(args)
+    provenance = {}
     if args.dem:
-        depth_m = 1.0 if args.soil_depth is None else args.soil_depth
-        grid = jobs.load_dem(args.dem, soil_depth_m=depth_m)  # bad file: ValueError
-        if args.soil_min_depth is not None:
-            _thin_soil(grid, depth_m, args.soil_min_depth)
+        grid = jobs.load_dem(args.dem, soil_depth_m=0.0)  # bad file: ValueError
+        provenance.update(dem=args.dem, dem_sha256=jobs.file_checksum(args.dem))
+        if depth_raster:
+            _soil_from_raster(grid, args.soil_depth)
+            provenance.update(
+                soil_depth=args.soil_depth, soil_depth_sha256=jobs.file_checksum(args.soil_depth)
+            )
+        else:
+            depth_m = DEM_SOIL_DEPTH_M if args.soil_depth is None else args.soil_depth
+            grid.at_node["soil__depth"][grid.status_at_node != grid.BC_NODE_IS_CLOSED] = depth_m
+            thin_to = args.soil_min_depth
+            if thin_to is None:
+                thin_to = min(DEM_SOIL_MIN_DEPTH_M, depth_m)
+            _thin_soil(grid, depth_m, thin_to)
     else:
         grid = hollowed_hillslope()
+        provenance["dem"] = "built-in: landlab_mdslide.synthetic.hollowed_hillslope()"
         if args.soil_depth is not None:
             grid.at_node["soil__depth"][:] = args.soil_depth
             grid.at_node["topographic__elevation"][:] = (
                 grid.at_node["bedrock__elevation"] + args.soil_depth
             )
+    if args.sources:
+        _add_sources(grid, args.sources)
+        provenance.update(sources=args.sources, sources_sha256=jobs.file_checksum(args.sources))
+    _say_if_compiling()
     slider, fields = jobs.run_storm(
         grid,
         rain_mm_per_hr=args.rain,
         storm_hours=args.hours,
         dry_hours=args.dry_hours,
-        antecedent_recharge_mm_per_day=args.antecedent_recharge,
+        provenance=provenance,
+        **options,
     )
     print("\n".join(jobs.write_outputs(grid, slider, fields, args.out)))
     return 0
+
+
+def _component_options(args):
+    """Return the component's keywords from ``--antecedent-recharge``, ``--release``, ``--set``.
+
+    ``--set NAME=VALUE`` names a keyword of :class:`~landlab_mdslide.MDShallowLandslider`;
+    its value is read in the type of the keyword's default (``None`` for none, ``true`` or
+    ``false`` for a flag, a number or a word otherwise), and the component checks it.
+    """
+    import inspect
+
+    from .component import MDShallowLandslider
+
+    keywords = {
+        name: p.default
+        for name, p in inspect.signature(MDShallowLandslider).parameters.items()
+        if p.kind is p.KEYWORD_ONLY and name not in ("seed", "client")
+    }
+    recharge = args.antecedent_recharge
+    if recharge is None:
+        recharge = 0.0 if args.dem else HILLSLOPE_RECHARGE_MM_PER_DAY
+    options = {"antecedent_recharge_mm_per_day": recharge}
+    if args.release is not None:
+        options["release"] = args.release
+    for item in args.set or []:
+        name, sep, text = item.partition("=")
+        name = name.strip().replace("-", "_")
+        if not sep or name not in keywords:
+            close = difflib.get_close_matches(name, keywords, 1)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            raise ValueError(
+                f"--set {item!r}: need NAME=VALUE with NAME a keyword of MDShallowLandslider"
+                f"{hint}; keywords: {', '.join(sorted(keywords))}"
+            )
+        options[name] = _option_value(name, text.strip(), keywords[name])
+    return options
+
+
+def _option_value(name, text, default):
+    """``text`` in the type of ``default`` (``--set``)."""
+    if text.lower() == "none":
+        return None
+    if isinstance(default, bool) or text.lower() in ("true", "false"):
+        if text.lower() not in ("true", "false"):
+            raise ValueError(f"--set {name}={text}: must be true or false")
+        return text.lower() == "true"
+    if isinstance(default, str):
+        return text
+    try:
+        number = float(text)
+    except ValueError:
+        if default is None:
+            return text
+        raise ValueError(f"--set {name}={text}: must be a number") from None
+    if isinstance(default, int) and number.is_integer():
+        return int(number)
+    return number
+
+
+def _soil_from_raster(grid, path):
+    """``soil__depth`` (m) from a raster on the DEM's grid (``--soil-depth RASTER``)."""
+    from . import jobs
+
+    depth = jobs.load_raster_like(path, grid, what="soil depth raster")
+    open_nodes = grid.status_at_node != grid.BC_NODE_IS_CLOSED
+    depth = np.where(np.isfinite(depth) & open_nodes, depth, 0.0)
+    if (depth < 0).any():
+        k = int(np.flatnonzero(depth < 0)[0])
+        lowering = " (all its values are <= 0: a lowering, pre minus post? negate it)"
+        raise ValueError(
+            f"soil depth raster {path} must be >= 0, got {depth[k].item()!r} at node {k}"
+            + (lowering if (depth <= 0).all() else "")
+        )
+    grid.at_node["soil__depth"][:] = depth
+
+
+def _depth(text):
+    """``--soil-depth``: a depth in m (>= 0), or the path of a raster of depths."""
+    try:
+        float(text)
+    except ValueError:
+        if not pathlib.Path(text).is_file():
+            raise argparse.ArgumentTypeError(
+                f"{text!r} is neither a depth in m nor a raster file"
+            ) from None
+        return text
+    return _amount(text)
+
+
+def _add_sources(grid, path):
+    """``mass__wasting_id`` from a raster of source ids (``--sources``): > 0 in a source."""
+    from . import jobs
+
+    values = jobs.load_raster_like(path, grid, what="sources raster")
+    values = np.where(np.isfinite(values), values, 0.0)
+    bad = (values < 0) | (values != np.round(values))
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        raise ValueError(
+            f"sources raster {path} must hold whole-number ids >= 0 (0 or nodata: no "
+            f"source), got {values[k].item()!r} at node {k}"
+        )
+    ids = values.astype(np.int64)
+    ids[grid.status_at_node == grid.BC_NODE_IS_CLOSED] = 0
+    if not ids.any():
+        raise ValueError(f"sources raster {path} maps no source on an open node (no id > 0)")
+    grid.add_field("mass__wasting_id", ids, at="node", clobber=True)
+
+
+def _say_if_compiling():
+    """Say so, on one line, when the block model's kernels are to be compiled (first use)."""
+    from .md import kernels_compiled
+
+    if not kernels_compiled():
+        print(
+            "compiling the block model's kernels (first use only: about 1-2 minutes; "
+            "they are cached after)",
+            file=sys.stderr,
+            flush=True,
+        )
 
 
 def _thin_soil(grid, depth_max_m, depth_min_m):
@@ -322,27 +472,53 @@ def _add_run(sub):
     )
     run.add_argument(
         "--soil-depth",
-        type=_amount,
+        type=_depth,
         default=None,
-        help="uniform soil depth in m, 0 allowed (default: the hillslope's own, 1 m on a DEM)",
+        help="soil depth in m, 0 allowed, or with --dem an ESRI ASCII raster of depths on "
+        "its grid, e.g. a mapped landslide's depth (default: the hillslope's own; "
+        f"{DEM_SOIL_DEPTH_M:g} m on a DEM, thinned with slope)",
     )
     run.add_argument(
         "--soil-min-depth",
         type=_amount,
         default=None,
-        help="with --dem: thin the soil linearly in tan(slope), from the soil depth up to "
-        f"{THIN_FROM_DEG:g} degrees to this depth in m at {THIN_TO_DEG:g} degrees and "
-        "steeper (Saulnier et al. 1997, terrain.thinned_soil_depth; default: no thinning)",
+        help="with --dem and a depth in m: thin the soil linearly in tan(slope), from the "
+        f"soil depth up to {THIN_FROM_DEG:g} degrees to this depth in m at {THIN_TO_DEG:g} "
+        "degrees and steeper (Saulnier et al. 1997, terrain.thinned_soil_depth; default "
+        f"{DEM_SOIL_MIN_DEPTH_M:g} m: soil as deep on steep slopes is unstable when dry; "
+        "the soil depth itself for uniform soil)",
+    )
+    run.add_argument(
+        "--sources",
+        help="with --dem: ESRI ASCII raster of mapped landslide sources on the DEM's grid, "
+        "whole-number ids > 0 in a source (0 or nodata elsewhere), e.g. a mapped polygon",
+    )
+    run.add_argument(
+        "--release",
+        choices=("unstable", "sources", "both"),
+        default=None,
+        help="what fails: ground that becomes unstable, the mapped --sources (released at "
+        "the start, they run out as debris), or both (default: both)",
     )
     run.add_argument("--rain", type=_amount, default=25.0, help="rain rate, mm/h (default 25)")
-    run.add_argument("--hours", type=_positive, default=8, help="storm duration, h (default 8)")
-    run.add_argument("--dry-hours", type=_count, default=2, help="dry hours after (default 2)")
+    run.add_argument(
+        "--hours", type=_number(float, 0, above=True), default=8, help="storm, h (default 8)"
+    )
+    run.add_argument("--dry-hours", type=_amount, default=2, help="dry hours after (default 2)")
     run.add_argument(
         "--antecedent-recharge",
         type=_amount,
-        default=0.15,
-        help="the soil starts wet with the steady state of this recharge, "
-        "mm/day (default 0.15, a wet season)",
+        default=None,
+        help="the soil starts wet with the steady state of this recharge, mm/day (default "
+        f"{HILLSLOPE_RECHARGE_MM_PER_DAY:g} on the built-in hillslope, a wet season; 0 on a "
+        "DEM, whose soil was not grown to its water: a wet start fails hollows before rain)",
+    )
+    run.add_argument(
+        "--set",
+        action="append",
+        metavar="NAME=VALUE",
+        help="a keyword of MDShallowLandslider, e.g. --set cohesion_pa=3000 --set "
+        "hydrology=paper (repeat for more; help(MDShallowLandslider) lists them)",
     )
     run.add_argument(
         "--out",
@@ -432,11 +608,14 @@ def build_parser() -> argparse.ArgumentParser:
     --------
     >>> args = build_parser().parse_args(["run", "--rain", "30", "--hours", "12"])
     >>> args.command, args.rain, args.hours, args.out
-    ('run', 30.0, 12, 'mdslide_output')
+    ('run', 30.0, 12.0, 'mdslide_output')
     """
     parser = _Parser(
         prog="mdslide", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
+    from ._version import __version__
+
+    parser.add_argument("--version", action="version", version=f"mdslide {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for add in (_add_run, _add_paper, _add_reproduce, _add_sweep):
         add(sub)

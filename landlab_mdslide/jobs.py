@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
 import pathlib
 
 import numpy as np
@@ -92,37 +94,129 @@ def load_dem(path, soil_depth_m=1.0):
     return grid
 
 
+def load_raster_like(path, grid, *, what="raster"):
+    """Read an ESRI ASCII raster of ``grid``'s nodes: its values, nodata as NaN.
+
+    The raster must have the grid's shape, cell size and lower-left corner (the DEM's
+    header), so that its cells are the grid's nodes.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from landlab import RasterModelGrid
+    >>> from landlab.io import esri_ascii
+    >>> grid = RasterModelGrid((3, 4), xy_spacing=10.0)
+    >>> ids = grid.add_zeros("mass__wasting_id", at="node")
+    >>> ids[5] = 1
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "ids.asc"
+    >>> _ = path.write_text(esri_ascii.dump(grid, name="mass__wasting_id"))
+    >>> load_raster_like(path, grid).nonzero()[0].tolist()
+    [5]
+    """
+    from landlab.io import esri_ascii
+
+    from .terrain import _read_dem_text
+
+    text = _read_dem_text(path)
+    try:
+        nodata = float(esri_ascii.parse(text).get("nodata_value", np.nan))
+        other = esri_ascii.loads(text, name="values", at="node")
+    except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
+        message = " ".join(str(err).split())
+        raise ValueError(f"bad ESRI ASCII {what} {path}: {message}") from None
+    here = (grid.shape, grid.dx, tuple(grid.xy_of_lower_left))
+    there = (other.shape, other.dx, tuple(other.xy_of_lower_left))
+    placed = np.allclose((there[1], *there[2]), (here[1], *here[2]), rtol=0.0, atol=1e-6 * grid.dx)
+    if there[0] != here[0] or not placed:
+        raise ValueError(
+            f"{what} {path} is not on the DEM's grid: {there[0][1]} x {there[0][0]} cells of "
+            f"{there[1]:g} m from {there[2]}, the DEM has {here[0][1]} x {here[0][0]} of "
+            f"{here[1]:g} m from {here[2]}"
+        )
+    values = np.array(other.at_node["values"], dtype=float)
+    values[values == nodata] = np.nan
+    return values
+
+
+def step_ends_h(storm_hours, dry_hours):
+    """Return the ends of the steps of a storm and its dry spell (h): each hour, the storm's end.
+
+    Examples
+    --------
+    >>> step_ends_h(2, 1)
+    [1.0, 2.0, 3.0]
+    >>> step_ends_h(1.5, 0.75)
+    [1.0, 1.5, 2.0, 2.25]
+    """
+    total = float(storm_hours) + float(dry_hours)
+    ends = {float(h) for h in range(1, math.ceil(total))} | {float(storm_hours), total}
+    return sorted(end for end in ends if 0.0 < end <= total)
+
+
 def run_storm(
-    grid, *, rain_mm_per_hr=25.0, storm_hours=8, dry_hours=2, progress=None, **component_kwargs
+    grid,
+    *,
+    rain_mm_per_hr=25.0,
+    storm_hours=8,
+    dry_hours=2,
+    progress=None,
+    provenance=None,
+    **component_kwargs,
 ):
     """Run ``MDShallowLandslider`` hourly through a storm and a dry spell.
 
-    Returns the component and an :class:`xarray.Dataset` of :data:`RECORDED` fields per hour
-    (dims ``time, y, x``; ``time`` in hours since the start of the storm).
+    Hours may be fractional: the steps end on every whole hour and at the storm's end.
+    Returns the component and an :class:`xarray.Dataset` of :data:`RECORDED` fields at the
+    start and at the end of every step (dims ``time, y, x``; ``time`` in hours since the
+    start of the storm, from 0), with the package version, the component's options and
+    ``provenance`` (a dict, e.g. the input files and their checksums) in its attributes.
 
     Examples
     --------
     >>> from landlab_mdslide.synthetic import hillslope_hollow
     >>> grid = hillslope_hollow(shape=(12, 8))
-    >>> slider, fields = run_storm(grid, storm_hours=1, dry_hours=1, progress=False)
-    >>> fields.sizes["time"], fields.landslide__factor_of_safety.attrs["units"]
-    (2, '-')
+    >>> slider, fields = run_storm(grid, storm_hours=1, dry_hours=0.5, progress=False)
+    >>> fields.time.values.tolist(), fields.landslide__factor_of_safety.attrs["units"]
+    ([0.0, 1.0, 1.5], '-')
     """
     rain = grid.add_zeros("rainfall__flux", at="node", clobber=True)
     slider = MDShallowLandslider(grid, **component_kwargs)
-    frames, hours = [], []
-    total = storm_hours + dry_hours
-    for hour in tqdm(
-        range(total),
+    frames, hours, now = [_frame(grid)], [0.0], 0.0
+    for end in tqdm(
+        step_ends_h(storm_hours, dry_hours),
         desc="storm",
-        unit="h",
+        unit="step",
         disable=progress is False if progress is not None else None,
     ):
-        rain[:] = rain_mm_per_hr if hour < storm_hours else 0.0
-        slider.run_one_step(3600.0)
-        frames.append({name: grid.at_node[name].reshape(grid.shape).copy() for name in RECORDED})
-        hours.append(hour + 1.0)
-    return slider, _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours)
+        rain[:] = rain_mm_per_hr if end <= storm_hours else 0.0
+        slider.run_one_step((end - now) * 3600.0)
+        frames.append(_frame(grid))
+        hours.append(end)
+        now = end
+    fields = _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours)
+    fields.attrs.update(_provenance(slider, provenance))
+    return slider, fields
+
+
+def _frame(grid):
+    return {name: grid.at_node[name].reshape(grid.shape).copy() for name in RECORDED}
+
+
+def _provenance(slider, extra):
+    """Attributes that say how a run was made: version, options, inputs (netCDF-safe)."""
+    import json
+
+    from ._version import __version__
+
+    options = dataclasses.asdict(slider.options)
+    attrs = {
+        "source": f"landlab_mdslide {__version__}",
+        "landlab_mdslide_version": __version__,
+        "component_options": json.dumps(options, sort_keys=True, default=repr),
+        "history": "landlab_mdslide.jobs.run_storm",
+    }
+    attrs.update({key: str(value) for key, value in (extra or {}).items()})
+    return attrs
 
 
 def _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours):
@@ -146,6 +240,13 @@ def _fields_dataset(grid, frames, hours, rain_mm_per_hr, storm_hours):
     }
     attrs = {"rain_mm_per_hr": rain_mm_per_hr, "storm_hours": storm_hours}
     return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def file_checksum(path):
+    """Return the SHA-256 of a file's bytes (hex), for a run's provenance."""
+    import hashlib
+
+    return hashlib.sha256(pathlib.Path(path).read_bytes()).hexdigest()
 
 
 def summarise(grid, slider, fields):
@@ -175,21 +276,22 @@ def summarise(grid, slider, fields):
     if np.isfinite(trig).any():
         node = int(np.nanargmin(trig))
         area = slider.drainage_area
-        rank = 100.0 * float(np.mean(area[grid.core_nodes] < area[node]))
+        core = area[grid.core_nodes]
+        rank = 1 + int(np.count_nonzero(core > area[node]))  # 1: the largest
         # the soil water of a step's end holds through it: a trigger is dated to the step
-        step = " (the hour that starts then)" if slider.options.hydrology == "topmodel" else ""
+        step = " (the step that starts then)" if slider.options.hydrology == "topmodel" else ""
         together = int(np.count_nonzero(trig == trig[node]))
         first = (
             f"first trigger: {trig[node] / 3600.0:.2f} h{step} at x = "
             f"{grid.x_of_node[node]:.0f} m, y = {grid.y_of_node[node]:.0f} m, drainage area "
-            f"{area[node]:.0f} m2 (larger than at {rank:.0f} % of the core nodes)"
+            f"{area[node]:.0f} m2 ({_ordinal(rank)} largest of {core.size} core nodes)"
             + ("" if together == 1 else f", one of {together} nodes that triggered then")
         )
     else:
         first = "first trigger: none"
     return [
         f"grid: {grid.shape[0]} x {grid.shape[1]} nodes of {grid.dx:g} m; "
-        f"storm {fields.attrs['rain_mm_per_hr']:g} mm/h for {fields.attrs['storm_hours']} h, "
+        f"storm {fields.attrs['rain_mm_per_hr']:g} mm/h for {fields.attrs['storm_hours']:g} h, "
         f"then dry to {fields.time.values[-1]:g} h",
         f"failed area: {failed.sum() * cell:.0f} m2 ({int(failed.sum())} nodes) in "
         f"{n_slides} separate landslides",
@@ -198,6 +300,18 @@ def summarise(grid, slider, fields):
         f"{slider.exported_volume:.1f} m3; largest displacement: "
         f"{at['landslide__displacement'].max():.1f} m",
     ]
+
+
+def _ordinal(k):
+    """Return ``k`` as an English ordinal: 1st, 2nd, 3rd, 4th, 11th, 21st...
+
+    Examples
+    --------
+    >>> [_ordinal(k) for k in (1, 2, 3, 4, 11, 12, 13, 21, 102)]
+    ['1st', '2nd', '3rd', '4th', '11th', '12th', '13th', '21st', '102nd']
+    """
+    suffix = "th" if 10 <= k % 100 <= 20 else {1: "st", 2: "nd", 3: "rd"}.get(k % 10, "th")
+    return f"{k}{suffix}"
 
 
 def write_outputs(grid, slider, fields, out):

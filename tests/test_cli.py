@@ -59,7 +59,7 @@ def test_run_command_on_a_dem(tmp_path, capsys):
     import xarray as xr
 
     with xr.open_dataset(out / "fields.nc") as ds:
-        assert ds.sizes["time"] == 5 and ds.soil__depth.attrs["units"] == "m"
+        assert ds.sizes["time"] == 6 and ds.soil__depth.attrs["units"] == "m"  # t = 0, 5 h
 
 
 def test_bad_option_is_a_clean_error(tmp_path, capsys):
@@ -147,3 +147,89 @@ def test_sweep_over_the_bond_rule_takes_words(tmp_path, capsys):
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "bond_rule = rest" in out and "bond_rule = cutoff" in out
+
+
+def _slope_onto_a_flat(tmp_path):
+    """A 34-degree slope onto a flat, as a DEM file, and a source mapped on the slope."""
+    grid = RasterModelGrid((24, 10), xy_spacing=10.0)
+    y = grid.y_of_node
+    z = np.where(y > 60.0, (y - 60.0) * np.tan(np.radians(34.0)), 0.0) + 0.01 * grid.x_of_node
+    grid.add_field("topographic__elevation", z, at="node")
+    dem = tmp_path / "dem.asc"
+    dem.write_text(esri_ascii.dump(grid, name="topographic__elevation"))
+    source = (y >= 170.0) & (y <= 190.0) & (grid.x_of_node >= 30.0) & (grid.x_of_node <= 60.0)
+    ids = grid.add_field("mass__wasting_id", np.where(source, 1, 0), at="node")
+    sources = tmp_path / "sources.asc"
+    sources.write_text(esri_ascii.dump(grid, name="mass__wasting_id"))
+    return grid, dem, sources, ids.astype(bool)
+
+
+def test_run_releases_a_mapped_source_on_a_dem(tmp_path, capsys):
+    import json
+
+    import xarray as xr
+
+    grid, dem, sources, source = _slope_onto_a_flat(tmp_path)
+    out = tmp_path / "out"
+    argv = ["run", "--dem", str(dem), "--sources", str(sources), "--release", "sources"]
+    argv += ["--soil-depth", "1.0", "--hours", "0.5", "--dry-hours", "0.25"]
+    argv += ["--set", "cohesion_pa=1500", "--out", str(out)]
+    assert cli.main(argv) == 0
+    text = capsys.readouterr().out
+    n_source = int(source.sum())
+    assert f"one of {n_source} nodes that triggered then" in text  # the source, at 0 h
+    with xr.open_dataset(out / "fields.nc") as ds:
+        assert ds.time.values.tolist() == [0.0, 0.5, 0.75]  # from the start, fractional
+        eroded = ds.landslide__cumulative_erosion.values[-1].ravel() > 0
+        failed = ds.landslide__failed.values[-1].ravel().astype(bool)
+        assert (failed == source).all()  # the mapped source and nothing else
+        assert eroded[source].all()
+        assert not ds.landslide__failed.values[0].any()  # t = 0: the start
+        options = json.loads(ds.attrs["component_options"])
+        assert options["release"] == "sources" and options["cohesion_pa"] == 1500.0
+        assert ds.attrs["dem_sha256"] == cli_checksum(dem)
+        assert ds.attrs["sources_sha256"] == cli_checksum(sources)
+        assert ds.attrs["landlab_mdslide_version"]
+
+
+def cli_checksum(path):
+    import hashlib
+
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--set", "cohesion=3000"], ["cohesion=3000", "did you mean cohesion_pa?"]),
+        (["--set", "cohesion_pa"], ["need NAME=VALUE"]),
+        (["--set", "cohesion_pa=lots"], ["cohesion_pa=lots", "must be a number"]),
+        (["--set", "entrainment=maybe"], ["entrainment=maybe", "true or false"]),
+        (["--set", "hydrology=wet"], ["hydrology"]),  # the component's own check
+    ],
+)
+def test_run_set_is_checked_against_the_component(tmp_path, capsys, extra, words):
+    argv = ["run", "--hours", "1", "--dry-hours", "0", *extra, "--out", str(tmp_path / "o")]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and all(w in err for w in words), err
+
+
+def test_sources_need_a_dem_and_must_lie_on_its_grid(tmp_path, capsys):
+    grid, dem, sources, _ = _slope_onto_a_flat(tmp_path)
+    assert cli.main(["run", "--sources", str(sources), "--out", str(tmp_path / "o")]) == 2
+    assert "--sources is for a --dem" in capsys.readouterr().err
+    other = RasterModelGrid((5, 5), xy_spacing=10.0)
+    other.add_ones("mass__wasting_id", at="node")
+    bad = tmp_path / "small.asc"
+    bad.write_text(esri_ascii.dump(other, name="mass__wasting_id"))
+    argv = ["run", "--dem", str(dem), "--sources", str(bad), "--out", str(tmp_path / "o")]
+    assert cli.main(argv) == 2
+    assert "is not on the DEM's grid" in capsys.readouterr().err
+
+
+def test_version(capsys):
+    from landlab_mdslide import __version__
+
+    assert cli.main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"mdslide {__version__}"

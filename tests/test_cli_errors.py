@@ -117,7 +117,7 @@ def test_paper_refuses_bad_numbers(tmp_path, capsys, argv, words):
         (["--soil-depth", "-0.5"], ["--soil-depth", "must be >= 0", "got -0.5"]),
         (["--soil-depth", "inf"], ["--soil-depth", "got inf"]),
         (["--soil-min-depth", "-1"], ["--soil-min-depth", "must be >= 0"]),
-        (["--soil-min-depth", "0.3"], ["--soil-min-depth thins the soil of a --dem"]),
+        (["--soil-min-depth", "0.3"], ["--soil-min-depth is for a --dem"]),
     ],
 )
 def test_run_refuses_bad_numbers(tmp_path, capsys, argv, words):

@@ -7,7 +7,7 @@ blocks and runs the compiled kernels (:mod:`._kernels`) on its arrays, grouped b
 """
 
 from .forces import pair_energy, pair_force, wet_friction
-from .model import BlockModel
+from .model import BlockModel, kernels_compiled
 from .parameters import PAPER, BlockParameters, Parameters
 from .surface import Surface
 
@@ -17,6 +17,7 @@ __all__ = [
     "PAPER",
     "Parameters",
     "Surface",
+    "kernels_compiled",
     "pair_energy",
     "pair_force",
     "wet_friction",

@@ -1215,3 +1215,17 @@ def _truncated_normal(rng, mean, sd, n):
     while (bad := values <= 0).any():
         values[bad] = rng.normal(mean, sd, int(bad.sum()))
     return values
+
+
+def kernels_compiled() -> bool:
+    """Tell whether numba's cache holds the block model's main kernel for this source.
+
+    ``False`` when the first step will compile the kernels (a minute or two; they are cached
+    in ``landlab_mdslide/md/__pycache__`` after), or when the cache cannot be read. It reads
+    numba's cache index, whose layout is numba's own: a guess that is wrong only costs a
+    notice.
+    """
+    try:
+        return bool(K.advance_serial._cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 - another numba's cache: say it may compile
+        return False
