@@ -334,48 +334,35 @@ def write_outputs(grid, slider, fields, out):
     import matplotlib.pyplot as plt
     from landlab.plot import imshow_grid
 
-    from .plot import plot_factor_of_safety_map, plot_trigger_time_map
+    from .plot import (
+        plot_erosion_deposition_map,
+        plot_factor_of_safety_map,
+        plot_trigger_time_map,
+    )
 
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     fields.to_netcdf(out / "fields.nc")
-    change = (
-        grid.at_node["landslide__cumulative_deposition"]
-        - grid.at_node["landslide__cumulative_erosion"]
-    )
     written = []
     # trigger time is NaN where nothing triggered, FS inf where nothing drives: the helpers
-    # draw those as their own colours
+    # draw those as their own colours; erosion and deposition each get their own scale
     for name, draw in (
         ("factor_of_safety.png", plot_factor_of_safety_map),
         ("trigger_time.png", plot_trigger_time_map),
+        ("erosion_deposition.png", plot_erosion_deposition_map),
     ):
-        fig, ax = plt.subplots(figsize=(5, 7))
+        fig, ax = plt.subplots(figsize=(6, 7))
         draw(grid, ax=ax)
         fig.savefig(out / name, dpi=110, bbox_inches="tight")
         plt.close(fig)
         written.append(out / name)
-    maps = {
-        "displacement.png": (
-            grid.at_node["landslide__displacement"],
-            "displacement [m]",
-            "magma_r",
-            None,
-        ),
-        "erosion_deposition.png": (
-            change,
-            "deposition - erosion [m]",
-            "RdBu",
-            float(np.abs(change).max()) or 1.0,
-        ),
-    }
-    for name, (values, label, cmap, limit) in maps.items():
-        fig = plt.figure(figsize=(5, 7))
-        kwargs = {"vmin": -limit, "vmax": limit} if limit else {}
-        imshow_grid(grid, values, cmap=cmap, colorbar_label=label, plot_name=label, **kwargs)
-        fig.savefig(out / name, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        written.append(out / name)
+    fig = plt.figure(figsize=(5, 7))
+    label = "displacement [m]"
+    imshow_grid(grid, "landslide__displacement", cmap="magma_r", colorbar_label=label)
+    plt.title(label)
+    fig.savefig(out / "displacement.png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    written.insert(2, out / "displacement.png")
     lines = summarise(grid, slider, fields)
     lines.append(
         "wrote " + ", ".join(str(p) for p in [out / "fields.nc", *written, out / "summary.txt"])

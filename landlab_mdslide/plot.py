@@ -186,6 +186,9 @@ def plot_trigger_time_vs_slope(params, cohesions, slopes_deg=None, ax=None):
 NEVER_TRIGGERED_COLOR = "lightgrey"
 #: Colour of the nodes with an infinite factor of safety (no soil, or flat: nothing drives).
 STABLE_COLOR = "lightsteelblue"
+#: Colour of the scars: nodes that failed and hold no soil now (their factor of safety is
+#: infinite, as bare ground's, but they are not "stable").
+SCAR_COLOR = "tan"
 #: Colour of closed nodes (as :func:`landlab.plot.imshow_grid` draws them) and of no data.
 CLOSED_COLOR = "black"
 _TIME_UNITS = {"s": 1.0, "min": 60.0, "h": 3600.0}
@@ -248,6 +251,22 @@ def _overlay(ax, grid, where, color):
     )
 
 
+def _colorbar(image, ax, **kwargs):
+    """Draw a colorbar as tall as the map, in an axes of its own at the map's right.
+
+    A second colorbar of the same map stands to the right of the first, clear of its labels.
+    """
+    import matplotlib.pyplot as plt
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+
+    bars = getattr(ax, "_mdslide_colorbars", None)
+    if bars is None:
+        bars = ax._mdslide_colorbars = [make_axes_locatable(ax), 0]
+    cax = bars[0].append_axes("right", size="4%", pad=0.1 if bars[1] == 0 else 0.75)
+    bars[1] += 1
+    return plt.colorbar(image, cax=cax, **kwargs)
+
+
 def _frame(ax, grid, handles):
     units = getattr(grid, "axis_units", ("-", "-"))
     if tuple(units) == ("-", "-"):
@@ -257,12 +276,15 @@ def _frame(ax, grid, handles):
         ax.set_xlabel(f"X ({units[1]})")
         ax.set_ylabel(f"Y ({units[0]})")
     ax.set_aspect("equal")
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(4))  # a DEM's six-figure eastings stay apart
     if handles:
-        ax.legend(
+        ax.legend(  # one column under the map, within its width: clear of the colorbars
             handles=handles,
-            loc="upper center",
-            bbox_to_anchor=(0.5, -0.12),
-            ncol=min(len(handles), 3),
+            loc="upper left",
+            bbox_to_anchor=(0.0, -0.1),
+            ncol=1,
             fontsize="small",
             frameon=False,
         )
@@ -347,7 +369,7 @@ def plot_trigger_time_map(grid, ax=None, units="h", cmap="viridis"):
         _overlay(ax, grid, closed, CLOSED_COLOR)
         handles.append(_swatch(CLOSED_COLOR, "closed node"))
     if triggered.any():
-        plt.colorbar(image, ax=ax, label=f"trigger time [{units}]")
+        _colorbar(image, ax, label=f"trigger time [{units}]")
         ax.set_title(
             f"trigger time: {int(triggered.sum())} of {int((~closed).sum())} nodes triggered"
         )
@@ -365,8 +387,10 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     tick reads ">= vmax". The field is ``inf`` where nothing drives a block (no soil, or
     flat ground): those nodes are masked in the image (data filled with 0, never inf) and
     drawn in the colormap's bad colour :data:`STABLE_COLOR`, legend "stable (no soil or
-    flat)". Closed nodes (and NaN, if any) are drawn :data:`CLOSED_COLOR` on top, legend
-    "closed / no data". The FS = 1 contour is drawn in black where the map crosses 1.
+    flat)"; where they failed (``landslide__failed``) they are scars, drawn
+    :data:`SCAR_COLOR` on top, legend "scar (failed, no soil left)". Closed nodes (and NaN,
+    if any) are drawn :data:`CLOSED_COLOR` on top, legend "closed / no data". The FS = 1
+    contour is drawn in black where the map crosses 1.
     The title says how many open nodes have FS < 1.
 
     Parameters
@@ -383,8 +407,8 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     Returns
     -------
     matplotlib.axes.Axes
-        ``ax.images[0]`` is the FS image, ``ax.images[1]`` (if any) the closed/no-data
-        overlay.
+        ``ax.images[0]`` is the FS image, then the scar and the closed/no-data overlays
+        (those there are).
 
     Examples
     --------
@@ -414,8 +438,10 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     fs = np.asarray(grid.at_node["landslide__factor_of_safety"], dtype=float)
     closed = _closed(grid)
     no_data = closed | np.isnan(fs) | np.isneginf(fs)
-    stable = np.isposinf(fs) & ~no_data
-    shown = ~no_data & ~stable
+    failed = grid.at_node["landslide__failed"] if "landslide__failed" in grid.at_node else 0
+    scar = np.isposinf(fs) & ~no_data & np.asarray(failed, dtype=bool)
+    stable = np.isposinf(fs) & ~no_data & ~scar
+    shown = ~no_data & ~stable & ~scar
     clipped = np.minimum(fs, vmax)
     vmin = min(0.0, float(fs[shown].min())) if shown.any() else 0.0
     cmap = plt.colormaps[cmap].with_extremes(bad=STABLE_COLOR)
@@ -424,6 +450,9 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     handles = []
     if stable.any():
         handles.append(_swatch(STABLE_COLOR, "stable (no soil or flat)"))
+    if scar.any():
+        _overlay(ax, grid, scar, SCAR_COLOR)
+        handles.append(_swatch(SCAR_COLOR, "scar (failed, no soil left)"))
     if no_data.any():
         _overlay(ax, grid, no_data, CLOSED_COLOR)
         handles.append(_swatch(CLOSED_COLOR, "closed / no data"))
@@ -441,9 +470,9 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
             linewidths=1.0,
         )
         handles.append(Line2D([], [], color="k", lw=1.0, label="FS = 1"))
-    bar = plt.colorbar(
+    bar = _colorbar(
         image,
-        ax=ax,
+        ax,
         label="factor of safety",
         extend="max" if (fs[shown] > vmax).any() else "neither",
     )
@@ -453,5 +482,65 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     bar.set_ticklabels([f">= {v:g}" if v == vmax else f"{v:g}" for v in ticks])
     below = int((shown & (fs < 1.0)).sum())
     ax.set_title(f"factor of safety: {below} of {int((~closed).sum())} nodes below 1")
+    _frame(ax, grid, handles)
+    return ax
+
+
+def plot_erosion_deposition_map(grid, ax=None):
+    """Map of the soil slides removed and laid down since the start, each on its own scale.
+
+    ``landslide__cumulative_erosion`` in reds and ``landslide__cumulative_deposition`` in
+    blues, each scaled from 0 to its own largest value, with a colorbar each: on a real DEM
+    deposits pile up to tens of metres where the scars are a metre deep, and one scale for
+    both hides the scars. Nodes with neither are white; closed nodes
+    :data:`CLOSED_COLOR`. A node that lost and gained (a slide that crossed another's
+    deposit) shows its net change.
+
+    Parameters
+    ----------
+    grid : RasterModelGrid
+        With the two node fields.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; default a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax.images[0]`` is the erosion image, ``ax.images[1]`` the deposition image.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> from landlab import RasterModelGrid
+    >>> grid = RasterModelGrid((4, 5), xy_spacing=10.0)
+    >>> eroded = grid.add_zeros("landslide__cumulative_erosion", at="node")
+    >>> laid = grid.add_zeros("landslide__cumulative_deposition", at="node")
+    >>> eroded[6], laid[13] = 1.0, 20.0
+    >>> ax = plot_erosion_deposition_map(grid)
+    >>> [float(image.norm.vmax) for image in ax.images[:2]]  # a scale each
+    [1.0, 20.0]
+    >>> ax.get_title()
+    'erosion 1 nodes (max 1 m), deposition 1 nodes (max 20 m)'
+    """
+    from matplotlib.colors import Normalize
+
+    _raster(grid)
+    ax = _axes(ax)
+    at = grid.at_node
+    net = at["landslide__cumulative_deposition"] - at["landslide__cumulative_erosion"]
+    closed = _closed(grid)
+    titles = []
+    for name, values, cmap in (("erosion", -net, "Reds"), ("deposition", net, "Blues")):
+        where = (values > 0) & ~closed
+        top = float(values[where].max()) if where.any() else 1.0
+        colours = plt.colormaps[cmap].with_extremes(bad=(0.0, 0.0, 0.0, 0.0))
+        image = _node_image(ax, grid, values, ~where, colours, Normalize(0.0, top))
+        _colorbar(image, ax, label=f"{name} [m]")
+        titles.append(f"{name} {int(where.sum())} nodes (max {top if where.any() else 0:.3g} m)")
+    handles = []
+    if closed.any():
+        _overlay(ax, grid, closed, CLOSED_COLOR)
+        handles.append(_swatch(CLOSED_COLOR, "closed node"))
+    ax.set_title(", ".join(titles), fontsize="medium")
     _frame(ax, grid, handles)
     return ax

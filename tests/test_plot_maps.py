@@ -17,7 +17,9 @@ from landlab_mdslide import MDShallowLandslider  # noqa: E402
 from landlab_mdslide.plot import (  # noqa: E402
     CLOSED_COLOR,
     NEVER_TRIGGERED_COLOR,
+    SCAR_COLOR,
     STABLE_COLOR,
+    plot_erosion_deposition_map,
     plot_factor_of_safety_map,
     plot_trigger_time_map,
 )
@@ -195,3 +197,50 @@ def test_maps_of_a_short_storm():
     assert np.array_equal(shown.mask, ~np.isfinite(fs))
     for node in np.flatnonzero(np.isinf(fs))[:1]:  # no soil (nor water held): nothing drives
         assert shows(right, grid, node, STABLE_COLOR)
+
+
+def test_a_scar_is_not_drawn_stable():
+    """A failed node whose soil is gone has FS inf, as bare ground: it is a scar."""
+    grid = small_grid()
+    grid.at_node[FS][[8, 9]] = np.inf
+    failed = grid.add_zeros("landslide__failed", at="node", dtype=bool)
+    failed[9] = True
+    ax = plot_factor_of_safety_map(grid)
+    assert shows(ax, grid, 8, STABLE_COLOR) and shows(ax, grid, 9, SCAR_COLOR)
+    assert {"stable (no soil or flat)", "scar (failed, no soil left)"} <= set(legend_texts(ax))
+
+
+def test_erosion_and_deposition_have_a_scale_each_and_the_legend_clears_the_colorbars():
+    grid = small_grid(shape=(8, 6), closed=(0,))
+    eroded = grid.add_zeros("landslide__cumulative_erosion", at="node")
+    laid = grid.add_zeros("landslide__cumulative_deposition", at="node")
+    eroded[[14, 15]] = [0.5, 1.0]  # a metre-deep scar
+    laid[[32, 33]] = [10.0, 30.0]  # a deposit thirty times deeper
+    ax = plot_erosion_deposition_map(grid)
+    erosion, deposition = ax.images[:2]
+    assert (erosion.norm.vmin, erosion.norm.vmax) == (0.0, 1.0)
+    assert (deposition.norm.vmin, deposition.norm.vmax) == (0.0, 30.0)
+    assert shows(ax, grid, 15, erosion.cmap(1.0)) and shows(ax, grid, 33, deposition.cmap(1.0))
+    assert shows(ax, grid, 14, erosion.cmap(0.5))  # half a metre: visible, half the scale
+    assert shows(ax, grid, 20, "white") and shows(ax, grid, 0, CLOSED_COLOR)
+    fig = ax.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    legend = ax.get_legend().get_window_extent(renderer)
+    for bar in (erosion.colorbar, deposition.colorbar):
+        box = bar.ax.get_tightbbox(renderer)
+        assert not legend.overlaps(box)
+    first, second = (b.ax.get_tightbbox(renderer) for b in (erosion.colorbar, deposition.colorbar))
+    assert not first.overlaps(second)
+
+
+def test_the_fs_legend_clears_its_colorbar():
+    grid = small_grid(shape=(30, 6), closed=(0,))  # a narrow map: the old legend ran under it
+    grid.at_node[FS][:] = np.linspace(0.5, 4.0, grid.number_of_nodes)
+    grid.at_node[FS][[5, 6]] = np.inf
+    ax = plot_factor_of_safety_map(grid)
+    fig = ax.figure
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    legend = ax.get_legend().get_window_extent(renderer)
+    assert not legend.overlaps(ax.images[0].colorbar.ax.get_tightbbox(renderer))
