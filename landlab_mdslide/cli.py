@@ -206,7 +206,8 @@ def _run(args) -> int:
         provenance=provenance,
         **options,
     )
-    print("\n".join(jobs.write_outputs(grid, slider, fields, args.out)))
+    georeference = jobs.read_georeference(args.dem) if args.dem else None
+    print("\n".join(jobs.write_outputs(grid, slider, fields, args.out, georeference)))
     return 0
 
 
@@ -467,8 +468,9 @@ def _add_run(sub):
     run = sub.add_parser("run", help="a storm on a synthetic hillslope or your DEM")
     run.add_argument(
         "--dem",
-        help="ESRI ASCII DEM (default: the built-in hillslope of "
-        "hollows, its soil grown by Landlab)",
+        help="ESRI ASCII DEM, or a GeoTIFF (.tif; pip install 'landlab_mdslide[geo]'), "
+        "whose CRS the outputs keep (default: the built-in hillslope of hollows, its soil "
+        "grown by Landlab)",
     )
     run.add_argument(
         "--soil-depth",

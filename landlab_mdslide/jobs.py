@@ -31,7 +31,11 @@ RECORDED = (
 
 
 def load_dem(path, soil_depth_m=1.0):
-    """Read a grid from an ESRI ASCII DEM (``landlab.io.esri_ascii``), nodata nodes closed.
+    """Read a grid from an ESRI ASCII DEM (``landlab.io.esri_ascii``) or a GeoTIFF.
+
+    A ``.tif`` / ``.tiff`` file is read with rasterio (the ``geo`` extra; band 1, square
+    north-up cells; :mod:`landlab_mdslide.rasters`), its georeference by
+    :func:`read_georeference`. Nodata nodes are closed.
 
     Nodes holding the file's ``NODATA_VALUE`` (or a non-finite elevation) are closed; their
     elevation is left at the nodata value (-9999 where the file gives none), so it stays
@@ -40,7 +44,8 @@ def load_dem(path, soil_depth_m=1.0):
     Parameters
     ----------
     path : str or path-like
-        ESRI ASCII grid with square cells (a ``CELLSIZE`` header), read at nodes.
+        ESRI ASCII grid with square cells (a ``CELLSIZE`` header), read at nodes, or a
+        GeoTIFF.
     soil_depth_m : float or array_like of float, optional
         Soil depth, m: one value for every node, or one per node (Landlab node order, flat
         or shaped like the grid). Must be finite and >= 0 on the valid nodes.
@@ -70,17 +75,25 @@ def load_dem(path, soil_depth_m=1.0):
     >>> grid.shape, float(grid.at_node["soil__depth"].max())
     ((4, 5), 1.2)
     """
+    from landlab import RasterModelGrid
     from landlab.io import esri_ascii
 
+    from . import rasters
     from .terrain import _read_dem_text, _soil_depth_at_nodes
 
-    text = _read_dem_text(path)
-    try:
-        nodata = float(esri_ascii.parse(text).get("nodata_value", -9999.0))
-        grid = esri_ascii.loads(text, name="topographic__elevation", at="node")
-    except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
-        message = " ".join(str(err).split())
-        raise ValueError(f"bad ESRI ASCII DEM {path}: {message}") from None
+    if rasters.is_geotiff(path):
+        values, dx, xy, _ = rasters.read_geotiff(path, "DEM")
+        grid = RasterModelGrid(values.shape, xy_spacing=dx, xy_of_lower_left=xy)
+        grid.add_field("topographic__elevation", values.ravel(), at="node")
+        nodata = -9999.0
+    else:
+        text = _read_dem_text(path)
+        try:
+            nodata = float(esri_ascii.parse(text).get("nodata_value", -9999.0))
+            grid = esri_ascii.loads(text, name="topographic__elevation", at="node")
+        except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
+            message = " ".join(str(err).split())
+            raise ValueError(f"bad ESRI ASCII DEM {path}: {message}") from None
     z = grid.at_node["topographic__elevation"]
     fill = nodata if np.isfinite(nodata) else -9999.0
     z[~np.isfinite(z)] = fill
@@ -95,7 +108,7 @@ def load_dem(path, soil_depth_m=1.0):
 
 
 def load_raster_like(path, grid, *, what="raster"):
-    """Read an ESRI ASCII raster of ``grid``'s nodes: its values, nodata as NaN.
+    """Read an ESRI ASCII raster (or a GeoTIFF) of ``grid``'s nodes: its values, nodata NaN.
 
     The raster must have the grid's shape, cell size and lower-left corner (the DEM's
     header), so that its cells are the grid's nodes.
@@ -115,17 +128,25 @@ def load_raster_like(path, grid, *, what="raster"):
     """
     from landlab.io import esri_ascii
 
+    from . import rasters
     from .terrain import _read_dem_text
 
-    text = _read_dem_text(path)
-    try:
-        nodata = float(esri_ascii.parse(text).get("nodata_value", np.nan))
-        other = esri_ascii.loads(text, name="values", at="node")
-    except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
-        message = " ".join(str(err).split())
-        raise ValueError(f"bad ESRI ASCII {what} {path}: {message}") from None
+    if rasters.is_geotiff(path):
+        values, dx, xy, _ = rasters.read_geotiff(path, what)
+        there = (values.shape, dx, tuple(xy))
+        values = values.ravel()
+    else:
+        text = _read_dem_text(path)
+        try:
+            nodata = float(esri_ascii.parse(text).get("nodata_value", np.nan))
+            other = esri_ascii.loads(text, name="values", at="node")
+        except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
+            message = " ".join(str(err).split())
+            raise ValueError(f"bad ESRI ASCII {what} {path}: {message}") from None
+        there = (other.shape, other.dx, tuple(other.xy_of_lower_left))
+        values = np.array(other.at_node["values"], dtype=float)
+        values[values == nodata] = np.nan
     here = (grid.shape, grid.dx, tuple(grid.xy_of_lower_left))
-    there = (other.shape, other.dx, tuple(other.xy_of_lower_left))
     placed = np.allclose((there[1], *there[2]), (here[1], *here[2]), rtol=0.0, atol=1e-6 * grid.dx)
     if there[0] != here[0] or not placed:
         raise ValueError(
@@ -133,9 +154,17 @@ def load_raster_like(path, grid, *, what="raster"):
             f"{there[1]:g} m from {there[2]}, the DEM has {here[0][1]} x {here[0][0]} of "
             f"{here[1]:g} m from {here[2]}"
         )
-    values = np.array(other.at_node["values"], dtype=float)
-    values[values == nodata] = np.nan
     return values
+
+
+def read_georeference(path):
+    """Return the :class:`~landlab_mdslide.rasters.Georeference` of a GeoTIFF, else None.
+
+    ESRI ASCII files carry no CRS; their outputs are written as they came.
+    """
+    from . import rasters
+
+    return rasters.read_geotiff(path)[3] if rasters.is_geotiff(path) else None
 
 
 def step_ends_h(storm_hours, dry_hours):
@@ -314,8 +343,12 @@ def _ordinal(k):
     return f"{k}{suffix}"
 
 
-def write_outputs(grid, slider, fields, out):
+def write_outputs(grid, slider, fields, out, georeference=None):
     """``fields.nc``, four PNG maps and ``summary.txt`` in folder ``out``.
+
+    With a ``georeference`` (:func:`read_georeference` of a GeoTIFF DEM), every recorded
+    field's end state is also written as a GeoTIFF in ``out/geotiff/`` with the DEM's CRS
+    and transform, and ``fields.nc`` carries them as a CF ``spatial_ref`` grid mapping.
 
     Examples
     --------
@@ -342,6 +375,8 @@ def write_outputs(grid, slider, fields, out):
 
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    if georeference is not None:
+        fields = _with_grid_mapping(fields, georeference)
     fields.to_netcdf(out / "fields.nc")
     written = []
     # trigger time is NaN where nothing triggered, FS inf where nothing drives: the helpers
@@ -363,9 +398,32 @@ def write_outputs(grid, slider, fields, out):
     fig.savefig(out / "displacement.png", dpi=110, bbox_inches="tight")
     plt.close(fig)
     written.insert(2, out / "displacement.png")
+    if georeference is not None:
+        written += _write_geotiffs(grid, out / "geotiff", georeference)
     lines = summarise(grid, slider, fields)
     lines.append(
         "wrote " + ", ".join(str(p) for p in [out / "fields.nc", *written, out / "summary.txt"])
     )
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     return lines
+
+
+def _with_grid_mapping(fields, georeference):
+    """``fields`` with a CF ``spatial_ref`` grid mapping: the CRS and transform of the DEM."""
+    fields = fields.assign_coords(spatial_ref=((), 0, georeference.cf_attrs()))
+    for name in fields.data_vars:
+        fields[name].attrs["grid_mapping"] = "spatial_ref"
+    return fields
+
+
+def _write_geotiffs(grid, folder, georeference):
+    """Each recorded field's end state as ``folder/<field>.tif``; return the paths."""
+    from . import rasters
+
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name in RECORDED:
+        path = folder / f"{name}.tif"
+        rasters.write_geotiff(path, grid, grid.at_node[name], georeference)
+        paths.append(path)
+    return paths

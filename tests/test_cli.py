@@ -233,3 +233,36 @@ def test_version(capsys):
 
     assert cli.main(["--version"]) == 0
     assert capsys.readouterr().out.strip() == f"mdslide {__version__}"
+
+
+def test_run_reads_a_geotiff_dem_and_writes_geotiffs_with_its_crs(tmp_path, capsys):
+    rasterio = pytest.importorskip("rasterio")
+    import xarray as xr
+    from rasterio.crs import CRS
+
+    from landlab_mdslide import rasters
+
+    local, _, _, source = _slope_onto_a_flat(tmp_path)
+    z = local.at_node["topographic__elevation"]
+    grid = RasterModelGrid(local.shape, xy_spacing=10.0, xy_of_lower_left=(561000.0, 5120000.0))
+    crs = CRS.from_epsg(32610)  # UTM zone 10N, Mt. St. Helens'
+    where = rasters.georeference_of(grid, crs.to_wkt())
+    dem, sources = tmp_path / "dem.tif", tmp_path / "sources.tif"
+    rasters.write_geotiff(dem, grid, z, where)
+    rasters.write_geotiff(sources, grid, source.astype(float), where)
+    out = tmp_path / "out"
+    argv = ["run", "--dem", str(dem), "--sources", str(sources), "--release", "sources"]
+    argv += ["--soil-depth", "1.0", "--hours", "0.5", "--dry-hours", "0", "--out", str(out)]
+    assert cli.main(argv) == 0
+    capsys.readouterr()
+    path = out / "geotiff" / "landslide__cumulative_erosion.tif"
+    with rasterio.open(path) as tif:
+        assert tif.crs == crs and tuple(tif.transform.to_gdal()) == where.transform
+        eroded = tif.read(1)[::-1].ravel()  # north-up rows to Landlab's nodes
+    assert (eroded[source] > 0).all() and (eroded[~source] <= 0).all()
+    with rasterio.open(out / "geotiff" / "topographic__elevation.tif") as tif:
+        assert tif.nodata == rasters.NODATA and tif.crs == crs
+    with xr.open_dataset(out / "fields.nc") as ds:
+        assert CRS.from_wkt(ds.spatial_ref.attrs["crs_wkt"]) == crs
+        assert ds.landslide__failed.attrs["grid_mapping"] == "spatial_ref"
+        assert ds.x.values[0] == 561000.0 and ds.y.values[0] == 5120000.0
