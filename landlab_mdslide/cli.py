@@ -613,7 +613,9 @@ def build_parser() -> argparse.ArgumentParser:
     ('run', 30.0, 12.0, 'mdslide_output')
     """
     parser = _Parser(
-        prog="mdslide", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+        prog="mdslide",
+        description=__doc__.replace("``", ""),  # the docstring's RST quotes, not for a terminal
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     from ._version import __version__
 

@@ -164,7 +164,12 @@ def drainage_time_s(depth_m, porosity, conductivity_m_per_s):
     >>> float(drainage_time_s(1.0, 0.4, 1e-5))
     40000.0
     """
-    return porosity * np.asarray(depth_m, dtype=float) / conductivity_m_per_s
+    depth = np.asarray(depth_m, dtype=float)
+    depth, conductivity = np.broadcast_arrays(depth, np.asarray(conductivity_m_per_s, dtype=float))
+    out = np.zeros(depth.shape)
+    # no soil, no store: 0 even where the conductivity of bare ground is 0 (Landlab's zeros)
+    np.divide(porosity * depth, conductivity, out=out, where=depth > 0)
+    return out if out.ndim else float(out)
 
 
 def outflow_coefficient_per_s(slope_tan, porosity, conductivity_m_per_s, width_m, area_m2):

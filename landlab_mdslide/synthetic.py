@@ -24,6 +24,10 @@ def hillslope_hollow(
     ``soil_axis_m`` in the axis, as colluvium does in hollows. The lower edge is open
     (fixed value), the others closed.
 
+    Not to be confused with :func:`hollowed_hillslope`, the ``mdslide run`` landscape: three
+    hollows between noses, its soil grown by Landlab. This one is a single hollow with a
+    prescribed soil, quick to build, for examples and tests.
+
     Returns
     -------
     RasterModelGrid
@@ -82,7 +86,8 @@ def hollowed_hillslope(
     diffusivities are 0.001 to 0.01 m2/yr, Roering et al. 1999, Water Resour. Res. 35,
     853-870), in 40 steps. It comes out thin on the noses, thicker on the planar slopes and
     thickest in the hollows and at the foot, where the diffuser carries it. The lower edge
-    is open (fixed value), the others closed.
+    is open (fixed value), the others closed. It is the landscape of ``mdslide run`` (not to
+    be confused with :func:`hillslope_hollow`, one hollow with a prescribed soil).
 
     Returns
     -------

@@ -41,85 +41,153 @@ def notebook(name, cells):
 
 
 def _write_all():
-    notebook(
-        "01_paper_model.ipynb",
-        [
-            "md:# 01 · The paper's block model\n\nThe 2D molecular-dynamics model of Martelloni, "
-            "Bagnoli and Massaro with no grid: a 60 × 20 lattice of blocks on a 30° slope, wetted by "
-            "uniform rain. Equations and the paper's corrected typos: `docs/model.md`.",
-            QUICK + "%matplotlib inline\nimport matplotlib.pyplot as plt\nimport numpy as np\n"
-            "from landlab_mdslide import analysis as an, plot\n"
-            "from landlab_mdslide.md import PAPER, BlockModel\n"
-            "STEPS = 3000 if QUICK else 12000\nPAPER",
-            "md:## Triggering times\nThe analytic triggering time (corrected eq. int4) against slope "
-            "for several cohesions, and the map of when each block first moved in a run.",
-            "fig, axes = plt.subplots(1, 2, figsize=(12, 4))\n"
-            "plot.plot_trigger_time_vs_slope(PAPER.replace(friction_sd=0.0, cohesion_sd=0.0),\n"
-            "                                [0.0, 0.05, 0.1, 0.2], ax=axes[0])\n"
-            "runs = {}\nfor mu in (0.05, 0.01, 0.0):\n"
-            "    model = BlockModel.lattice(60, 20, PAPER.replace(viscosity=mu), seed=0)\n"
-            "    runs[mu] = (model, model.run(STEPS, record_every=10))\n"
-            "plot.plot_trigger_times(runs[0.01][1], ax=axes[1])\n"
-            "first = np.nanmin(runs[0.01][0].trigger_time) / PAPER.dt\n"
-            "print(f'first trigger at step {first:.0f}')",
-            "md:## Static (red) and moving (green) blocks",
-            "ds = runs[0.0][1]\nfig, axes = plt.subplots(2, 1, figsize=(11, 7))\n"
-            "plot.plot_blocks(ds, time_index=len(ds.time) // 3, ax=axes[0], size=4)\n"
-            "plot.plot_blocks(ds, time_index=-1, ax=axes[1], size=4)",
-            "md:## Mean velocity at the three viscosities",
-            "fig, ax = plt.subplots(figsize=(9, 4))\nfor mu, (model, ds) in runs.items():\n"
-            "    plot.plot_mean_velocity(ds, ax=ax, label=f'mu = {mu}')\nax.legend()",
-            "md:## Kinetic-energy increments and their fits\nPer-step increments need a record of "
-            "every step: a shorter run at μ = 0.",
-            "model = BlockModel.lattice(60, 20, PAPER.replace(viscosity=0.0), seed=0)\n"
-            "every = model.run(STEPS // 2, record_every=1)\n"
-            "inc = np.abs(an.kinetic_energy_increments(every).values)\ninc = inc[inc > 1e-6 * inc.max()]\n"
-            "fig, axes = plt.subplots(1, 2, figsize=(12, 4))\n"
-            "for ax, kind in zip(axes, ('lognormal', 'power_law')):\n"
-            "    plot.plot_distribution(an.fit_distribution(inc, kind), ax=ax)",
-            "md:## Inverse-velocity forecast (Fukuzono)",
-            "speed = an.mean_moving_speed(every).values\nt = every.time.values\n"
-            "window = (0.4 * t[-1], 0.9 * t[-1])\n"
-            "forecast = an.inverse_velocity_forecast(t, speed, alpha=2.0, window=window)\n"
-            "plot.plot_inverse_velocity(forecast, t, speed)\n"
-            "print(f'forecast failure time {forecast.t_failure:.1f} ± {forecast.t_failure_sd:.1f}')",
-        ],
-    )
-
+    notebook("01_paper_model.ipynb", PAPER_MODEL)
     notebook("02_storm_on_a_hillslope.ipynb", STORM_ON_A_HILLSLOPE)
     notebook("03_your_dem.ipynb", YOUR_DEM)
-    notebook(
-        "04_ensembles.ipynb",
-        [
-            "md:# 04 · Ensembles on a LocalCluster\n\nA sweep over viscosity and seeds of the rough "
-            "surface, run as Dask tasks (`docs/scale-out.md`).",
-            QUICK + "%matplotlib inline\nimport matplotlib.pyplot as plt\nimport numpy as np\n"
-            "from dask.distributed import Client, LocalCluster\n"
-            "from landlab_mdslide.ensemble import run_ensemble\nfrom landlab_mdslide.md import PAPER\n"
-            "viscosities = [0.05, 0.01, 0.0]\nseeds = [0, 1] if QUICK else [0, 1, 2, 3]\n"
-            "params = [PAPER.replace(viscosity=v) for v in viscosities for _ in seeds]\n"
-            "member_seeds = [s for _ in viscosities for s in seeds]",
-            "with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster, \\\n"
-            "        Client(cluster) as client:\n"
-            "    ens = run_ensemble(params, member_seeds, nx=40, ny=15,\n"
-            "                       n_steps=1500 if QUICK else 6000, record_every=20, client=client)\n"
-            "ens",
-            "md:## What the sweep shows\nThe first trigger depends on the surface (seed), not on the "
-            "viscosity (nothing moves before it); the later motion does.",
-            "first = ens.trigger_time.min('block') / PAPER.dt\n"
-            "moved = ens.trigger_time.notnull().mean('block')\nspeed = ens.com_shift.isel(time=-1)\n"
-            "fig, axes = plt.subplots(1, 3, figsize=(14, 4))\n"
-            "for ax, values, label in zip(axes, (first, moved, speed),\n"
-            "        ('first trigger [steps]', 'fraction moved', 'centre-of-mass shift at the end')):\n"
-            "    ax.scatter(ens.viscosity, values, c=ens.seed, cmap='viridis')\n"
-            "    ax.set_xlabel('viscosity'); ax.set_ylabel(label)",
-        ],
-    )
-
+    notebook("04_ensembles.ipynb", ENSEMBLES)
     notebook("05_grown_catchment.ipynb", GROWN_CATCHMENT)
     notebook("06_compare_landslide_probability.ipynb", COMPARE_LANDSLIDE_PROBABILITY)
     notebook("07_parameter_guide.ipynb", PARAMETER_GUIDE)
     notebook("08_storms_inside_years.ipynb", STORMS_INSIDE_YEARS)
+
+
+PAPER_MODEL = [
+    "md:# 01 · The paper's block model\n\n"
+    "Martelloni, Bagnoli and Massaro model a shallow landslide as a lattice of soil blocks on "
+    "the plane of a slope. Each block is held by static friction plus cohesion; rain soaks "
+    "into it, makes it heavier and weakens both; when the pull of gravity along the slope "
+    "exceeds what holds it (the paper's Mohr-Coulomb-like threshold) the block starts to "
+    "slide, with dynamic friction and a viscous drag, and pulls on its neighbours through "
+    "bonds that act like springs and break when stretched too far. Nothing here needs a "
+    "grid: this notebook runs the block model alone (`landlab_mdslide.md`), as the paper "
+    "does, and makes the paper's measurements on it (`landlab_mdslide.analysis`).\n\n"
+    "The equations as implemented, with the paper's typos corrected, are in "
+    "`docs/model.md`; `docs/reproduction.md` repeats these experiments as ensembles of ten "
+    "seeds with confidence intervals. Here one seed per case, to see what happens.",
+    QUICK + "%matplotlib inline\nimport matplotlib.pyplot as plt\nimport numpy as np\n"
+    "from landlab_mdslide import analysis as an, plot\n"
+    "from landlab_mdslide.md import PAPER, BlockModel\n"
+    "STEPS = 3000 if QUICK else 12000\nPAPER",
+    "md:`PAPER` is the preset: the paper's lattice (60 × 20 blocks on a 30° slope), its rain, "
+    "its friction and cohesion, drawn per block from Gaussians, and the rest of its "
+    "parameters. `PAPER.replace(viscosity=...)` changes one value and keeps the others.\n\n"
+    "## When does a block start to move?\n\n"
+    "Rain adds water to a block at a constant rate until the threshold is crossed. For a "
+    "mean block the paper gives that time in closed form (eq. int4, corrected): on the left, "
+    "against slope, for four cohesions. Gentler slopes and stronger soils wait longer, and "
+    "below the dry friction angle a block never moves however long it rains. On the right, "
+    "the time each block of a run first moved: the blocks differ (their friction and "
+    "cohesion are random), so the first to go are scattered, and motion spreads from them.",
+    "fig, axes = plt.subplots(1, 2, figsize=(12, 4))\n"
+    "plot.plot_trigger_time_vs_slope(PAPER.replace(friction_sd=0.0, cohesion_sd=0.0),\n"
+    "                                [0.0, 0.05, 0.1, 0.2], ax=axes[0])\n"
+    "runs = {}\nfor mu in (0.05, 0.01, 0.0):\n"
+    "    model = BlockModel.lattice(60, 20, PAPER.replace(viscosity=mu), seed=0)\n"
+    "    runs[mu] = (model, model.run(STEPS, record_every=10))\n"
+    "plot.plot_trigger_times(runs[0.01][1], ax=axes[1])\n"
+    "first = np.nanmin(runs[0.01][0].trigger_time) / PAPER.dt\n"
+    "print(f'first trigger at step {first:.0f}')",
+    "md:## Static (red) and moving (green) blocks\n\n"
+    "The same lattice without drag (μ = 0) a third of the way through the run and at its end. "
+    "Moving blocks drag static ones along through their bonds, and a bond that stretches past "
+    "its limit breaks: the lattice tears into a sliding mass and the blocks left behind, as a "
+    "landslide separates from the ground around it.",
+    "ds = runs[0.0][1]\nfig, axes = plt.subplots(2, 1, figsize=(11, 7))\n"
+    "plot.plot_blocks(ds, time_index=len(ds.time) // 3, ax=axes[0], size=4)\n"
+    "plot.plot_blocks(ds, time_index=-1, ax=axes[1], size=4)",
+    "md:## Viscosity sets how the slide moves\n\n"
+    "The paper's central result: with a strong viscous drag (μ = 0.05) the mean velocity of "
+    "the moving blocks levels off, a slow landslide; with little or none it keeps growing, a "
+    "fast one. The onset is the same in all three (nothing moves before the first trigger, so "
+    "the drag cannot act on it); what follows is not.",
+    "fig, ax = plt.subplots(figsize=(9, 4))\nfor mu, (model, ds) in runs.items():\n"
+    "    plot.plot_mean_velocity(ds, ax=ax, label=f'mu = {mu}')\nax.legend()",
+    "md:## Kinetic-energy increments and their fits\n\n"
+    "The paper histograms the increments of the mean kinetic energy and fits its laws to "
+    "them (Gaussian, lognormal, exponential, power law; MATLAB-style goodness of fit, "
+    "`analysis.fit_distribution`). Increments need a record of every step, so this is a "
+    "shorter run at μ = 0. A fit whose histogram does not determine its coefficients (a "
+    "Gaussian peaked outside the data, for one) is flagged `degenerate`, and its "
+    "coefficients are not results: the title says so.",
+    "model = BlockModel.lattice(60, 20, PAPER.replace(viscosity=0.0), seed=0)\n"
+    "every = model.run(STEPS // 2, record_every=1)\n"
+    "inc = np.abs(an.kinetic_energy_increments(every).values)\ninc = inc[inc > 1e-6 * inc.max()]\n"
+    "fig, axes = plt.subplots(1, 2, figsize=(12, 4))\n"
+    "for ax, kind in zip(axes, ('lognormal', 'power_law')):\n"
+    "    fit = an.fit_distribution(inc, kind)\n"
+    "    plot.plot_distribution(fit, ax=ax)\n"
+    "    print(kind, {k: round(v, 3) for k, v in fit.goodness.items()},\n"
+    "          'degenerate: ' + fit.reason if fit.degenerate else 'sound')",
+    "md:## Forecasting the failure from the velocity (Fukuzono)\n\n"
+    "Before a slope fails its creep accelerates, and the inverse of the velocity falls "
+    "towards zero roughly linearly (Fukuzono 1985; Voight 1989): extrapolating that line "
+    "to zero forecasts the failure time, as monitoring does on real slopes. Here on the "
+    "accelerating mean velocity of the run above.",
+    "speed = an.mean_moving_speed(every).values\nt = every.time.values\n"
+    "window = (0.4 * t[-1], 0.9 * t[-1])\n"
+    "forecast = an.inverse_velocity_forecast(t, speed, alpha=2.0, window=window)\n"
+    "plot.plot_inverse_velocity(forecast, t, speed)\n"
+    "print(f'forecast failure time {forecast.t_failure:.1f} ± {forecast.t_failure_sd:.1f}')",
+    "md:## What to try next\n\n"
+    "- Another seed (`seed=1`): the first trigger moves, the behaviour with viscosity does "
+    "not; `run_ensemble` runs many (notebook 04).\n"
+    "- The bond rule (`bond_rule='cutoff'`) or a steeper slope (`slope_deg=35`).\n"
+    "- The same physics on a Landlab grid, with soil water that drains: notebook 02.",
+]
+
+
+ENSEMBLES = [
+    "md:# 04 · Ensembles on a LocalCluster\n\n"
+    "One run of the block model is one draw: the blocks' friction and cohesion and the rough "
+    "surface are random, and which block goes first, and when, changes with the seed. A "
+    "question about the model (does the viscosity change when a slope fails, or only how it "
+    "moves after?) needs many runs. `run_ensemble` runs one member per (parameters, seed) "
+    "pair, serially or as Dask tasks, and gathers them into one `xarray.Dataset` with a "
+    "`member` dimension; a member's numbers do not depend on where it ran "
+    "(`docs/scale-out.md`). Here a sweep over the paper's three viscosities and a few "
+    "seeds on a LocalCluster of two single-threaded workers.",
+    QUICK + "%matplotlib inline\nimport matplotlib.pyplot as plt\nimport numpy as np\n"
+    "from dask.distributed import Client, LocalCluster\n"
+    "from landlab_mdslide.ensemble import run_ensemble\nfrom landlab_mdslide.md import PAPER\n"
+    "viscosities = [0.05, 0.01, 0.0]\nseeds = [0, 1] if QUICK else [0, 1, 2, 3]\n"
+    "params = [PAPER.replace(viscosity=v) for v in viscosities for _ in seeds]\n"
+    "member_seeds = [s for _ in viscosities for s in seeds]",
+    "md:Each member is a (parameters, seed) pair: the same seeds at every viscosity, so that "
+    "a difference between viscosities is not a difference of surfaces. The workers are "
+    "separate processes of one thread each; a scheduler address instead of the cluster "
+    "(`client='tcp://host:8786'`) runs the same on a real cluster.",
+    "with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster, \\\n"
+    "        Client(cluster) as client:\n"
+    "    ens = run_ensemble(params, member_seeds, nx=40, ny=15,\n"
+    "                       n_steps=1500 if QUICK else 6000, record_every=20, client=client)\n"
+    "ens",
+    "md:## What the sweep shows\n\n"
+    "Three numbers per member, against viscosity, coloured by seed: the first trigger (in "
+    "steps), the fraction of the blocks that ever moved, and how far the centre of mass had "
+    "moved at the end. The first trigger lines up by seed, not by viscosity: nothing moves "
+    "before it, so the drag has nothing to act on, and the seed's weakest block decides. "
+    "What happens after does depend on the viscosity: without drag the slide runs farther.",
+    "first = ens.trigger_time.min('block') / PAPER.dt\n"
+    "moved = ens.trigger_time.notnull().mean('block')\nspeed = ens.com_shift.isel(time=-1)\n"
+    "fig, axes = plt.subplots(1, 3, figsize=(14, 4))\n"
+    "for ax, values, label in zip(axes, (first, moved, speed),\n"
+    "        ('first trigger [steps]', 'fraction moved', 'centre-of-mass shift at the end')):\n"
+    "    ax.scatter(ens.viscosity, values, c=ens.seed, cmap='viridis')\n"
+    "    ax.set_xlabel('viscosity'); ax.set_ylabel(label)",
+    "md:## Same seeds, same numbers\n\n"
+    "A member run again serially gives the same bits as on the cluster: the seed fixes the "
+    "lattice and the surface, and each member runs on one thread in a fixed order.",
+    "again = run_ensemble(params[:1], member_seeds[:1], nx=40, ny=15,\n"
+    "                     n_steps=1500 if QUICK else 6000, record_every=20)\n"
+    "print('member 0, serial again, same bits:',\n"
+    "      bool(np.array_equal(again.x.isel(member=0), ens.x.isel(member=0), equal_nan=True)))",
+    "md:## What to try next\n\n"
+    "- More seeds, and the ensemble mean with its spread: `ens.groupby('viscosity')`.\n"
+    "- `mdslide sweep --param viscosity 0.05 0 --seeds 0 1 2 --workers 2` does the same from "
+    "the command line.\n"
+    "- The paper's full experiment, ten seeds per case with confidence intervals: "
+    "`mdslide reproduce` (`docs/reproduction.md`).",
+]
 
 
 GROWN_CATCHMENT = [
@@ -563,22 +631,24 @@ imshow_grid(grid, failed.astype(float), plot_name='MDShallowLandslider: failed',
 
 YOUR_DEM = [
     "md:# 03 · Your DEM\n\n"
-    "Set `DEM_PATH` to an ESRI ASCII DEM of yours. By default the notebook writes a "
-    "synthetic one, a 34° planar slope over a gentle valley floor, 30 × 16 nodes of 10 m. "
-    "`jobs.load_dem` reads it at nodes, closes the nodata nodes and adds a uniform "
-    "`soil__depth`. `jobs.run_storm` then steps the landslider hour by hour through a storm "
-    "and a dry spell. Finally the notebook releases a mapped source area via "
-    "`mass__wasting_id`.",
+    "This notebook takes a DEM from file to landslide maps and back to files: load it, give "
+    "it soil, check that the start is not already failing, run a storm, look at what failed, "
+    "re-run a mapped landslide, and write the results where a GIS reads them.\n\n"
+    "Set `DEM_PATH` to an ESRI ASCII DEM (`.asc`) or a GeoTIFF (`.tif`, with `pip install "
+    "'landlab_mdslide[geo]'`) of yours. By default the notebook writes a synthetic one: a "
+    "34° planar slope over a gentle valley floor, 30 × 16 nodes of 10 m. `jobs.load_dem` "
+    "reads it at nodes, closes the nodata nodes (they become walls) and adds a "
+    "`soil__depth`.",
     QUICK
     + """%matplotlib inline
-import pathlib, tempfile
+import pathlib, tempfile, warnings
 import matplotlib.pyplot as plt
 import numpy as np
 from landlab import RasterModelGrid
 from landlab.io import esri_ascii
 from landlab.plot import imshow_grid
-from landlab_mdslide import MDShallowLandslider, jobs
-DEM_PATH = None  # e.g. 'my_dem.asc'
+from landlab_mdslide import MDShallowLandslider, jobs, outputs, plot, terrain
+DEM_PATH = None  # e.g. 'my_dem.asc' or 'my_dem.tif'
 if DEM_PATH is None:
     demo = RasterModelGrid((30, 16), xy_spacing=10.0)
     y = demo.y_of_node
@@ -588,55 +658,92 @@ if DEM_PATH is None:
     DEM_PATH.write_text(esri_ascii.dump(demo, name='topographic__elevation'))
 grid = jobs.load_dem(DEM_PATH, soil_depth_m=1.0)  # 1 m of soil everywhere
 grid""",
-    "md:## Soil and storm, then run\n"
-    "30 mm/h of rain for 6 h (3 h in CI), then one dry hour. Extra keywords of "
-    "`run_storm` go to `MDShallowLandslider`, e.g. `cohesion_pa=5000` or "
-    "`antecedent_recharge_mm_per_day=5`.",
+    "md:## Is the start already failing?\n\n"
+    "A soil depth is an input the DEM does not give, and it decides. Where soil is deep on "
+    "steep ground its factor of safety is below 1 before any rain: such nodes fail at the "
+    "first step, at 0.00 h, whatever the storm, and the component warns of them when it is "
+    "made. On the Mt. St. Helens DEM of `../shared/data` one metre everywhere is unstable "
+    "dry at 545 of its 9,360 core nodes. Count them before the storm: the count says whether "
+    "the run will show rain-triggered landslides or the inputs' own instability. One metre on "
+    "this 34° slope holds when dry (φ = 32° and 2 kPa of cohesion, the component's defaults).",
+    """with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter('always')
+    MDShallowLandslider(grid)
+fs = grid.at_node['landslide__factor_of_safety'][grid.core_nodes]
+print(f'{int((fs < 1).sum())} of {fs.size} core nodes have FS < 1 at the start')
+for w in caught:
+    print('warning:', str(w.message)[:160], '...')""",
+    "md:Real hillslopes hold less soil where they are steep: soil creeps off them faster than "
+    "it forms. `terrain.thin_grid_soil` thins it linearly in tan(slope), here from 1 m at 20° "
+    "to 0.3 m at 45° and steeper (Saulnier et al. 1997), which is what `mdslide run --dem` "
+    "does by default, so that a DEM's start is not already failing. A soil map, or soil grown "
+    "by Landlab's `ExponentialWeatherer` and `DepthDependentDiffuser` (notebooks 02 and 05), "
+    "beats both rules. The storm below runs on the thinned soil.",
+    """terrain.thin_grid_soil(grid, 1.0, 0.3, 20.0, 45.0)
+slider = MDShallowLandslider(grid)
+fs = grid.at_node['landslide__factor_of_safety'][grid.core_nodes]
+depth = grid.at_node['soil__depth'][grid.core_nodes]
+print(f'soil {depth.min():.2f}-{depth.max():.2f} m; '
+      f'{int((fs < 1).sum())} of {fs.size} core nodes have FS < 1 at the start')""",
+    "md:## The storm\n\n"
+    "30 mm/h of rain for 6 h (3 h in CI), then one dry hour, stepped hour by hour by "
+    "`jobs.run_storm`. The rain drains down to a perched water table that flows downslope "
+    "(`hydrology='topmodel'`, the default), so the foot of the slope, where the water "
+    "converges, wets first. Extra keywords of `run_storm` go to `MDShallowLandslider`, e.g. "
+    "`cohesion_pa=5000` or `antecedent_recharge_mm_per_day=0.1` for a wet start.",
     """slider, fields = jobs.run_storm(grid, rain_mm_per_hr=30.0,
                                 storm_hours=3 if QUICK else 6, dry_hours=1, progress=False)
 print('\\n'.join(jobs.summarise(grid, slider, fields)))
 cell = grid.dx * grid.dy
 moved = grid.at_node['landslide__cumulative_erosion'].sum() * cell
 print(f'soil moved since the start (landslide__cumulative_erosion): {moved:.0f} m3')""",
-    "md:`fields` is an `xarray.Dataset` of the output fields hour by hour; the maps show the "
-    "state at the end. The change map uses the *cumulative* fields (net change since the "
-    "start; `landslide__erosion` and `landslide__deposition` are the last step's only).",
-    """fig, axes = plt.subplots(1, 3, figsize=(14, 6))
-plt.sca(axes[0])
-imshow_grid(grid, grid.at_node['landslide__displacement'], plot_name='displacement [m]',
-            cmap='magma_r')
-plt.sca(axes[1])
-change = (grid.at_node['landslide__cumulative_deposition']
-          - grid.at_node['landslide__cumulative_erosion'])
-limit = max(np.abs(change).max(), 1e-3)
-imshow_grid(grid, change, plot_name='deposition - erosion [m]', cmap='RdBu',
-            vmin=-limit, vmax=limit)
-axes[2].plot(fields.time, (fields.landslide__failed.sum(('x', 'y'))), 'k.-')
-axes[2].set_xlabel('hours'); axes[2].set_ylabel('nodes failed');""",
-    "md:## Re-run a mapped landslide\n"
-    "Nodes with `mass__wasting_id > 0` are released as given source areas "
-    "(`release='sources'`): their cohesion is removed and every friction set to the wet "
-    "dynamic value, so the soil runs out as debris under the Voellmy law; the block model "
-    "computes the runout. One step of 600 s.",
+    "md:`fields` is an `xarray.Dataset` of the output fields at the start and at the end of "
+    "every hour. The maps show the end: the factor of safety (scars, where the soil has gone, "
+    "in tan), when each node triggered, and the soil the slides removed and laid down, each on "
+    "its own scale. On the right, how many nodes had failed hour by hour: none at first, while "
+    "the water table rises, then the slope goes.",
+    """fig, axes = plt.subplots(1, 4, figsize=(20, 6))
+plot.plot_factor_of_safety_map(grid, ax=axes[0])
+plot.plot_trigger_time_map(grid, ax=axes[1])
+plot.plot_erosion_deposition_map(grid, ax=axes[2])
+axes[3].plot(fields.time, fields.landslide__failed.sum(('x', 'y')), 'k.-')
+axes[3].set_xlabel('hours'); axes[3].set_ylabel('nodes failed');""",
+    "md:## Re-run a mapped landslide\n\n"
+    "A landslide mapped in the field or from air photos is a set of source nodes: "
+    "`mass__wasting_id > 0`. With `release='sources'` only those are released, at the start: "
+    "their cohesion is removed and their friction set to the wet dynamic value, so the soil "
+    "runs out as debris under the Voellmy law, and the block model computes where it goes. "
+    "One step of 600 s, on a fresh copy of the DEM with 1 m of soil.",
     """grid = jobs.load_dem(DEM_PATH, soil_depth_m=1.0)
 ids = grid.add_zeros('mass__wasting_id', at='node', dtype=int)
 source = (grid.y_of_node > 180) & (grid.y_of_node < 240) & (abs(grid.x_of_node - 75) < 30)
 ids[source] = 1
 slider = MDShallowLandslider(grid, release='sources')
 slider.run_one_step(600.0)
-plt.figure(figsize=(5, 6))
-change = (grid.at_node['landslide__cumulative_deposition']
-          - grid.at_node['landslide__cumulative_erosion'])
-limit = max(np.abs(change).max(), 1e-3)
-imshow_grid(grid, change, plot_name='mapped source: deposition - erosion [m]', cmap='RdBu',
-            vmin=-limit, vmax=limit)
+plot.plot_erosion_deposition_map(grid)
 print(f'{grid.at_node["landslide__failed"].sum()} nodes failed; '
       f'{(source * grid.at_node["soil__depth"]).sum() * grid.dx * grid.dy:.0f} m3 left on '
       f'the source; {slider.exported_volume:.0f} m3 left the grid')""",
-    "md:## What to try next\n"
+    "md:The command line does the same with rasters on the DEM's grid: `mdslide run --dem "
+    "dem.asc --sources polygon.asc --soil-depth depth.asc --release sources --hours 1`.\n\n"
+    "## Results to files\n\n"
+    "Two output fields hold non-numbers on purpose: the factor of safety is `inf` where "
+    "nothing drives (no soil, flat ground) and the trigger time NaN where nothing moved. "
+    "`outputs.masked` gives Landlab's `imshow_grid` an array it can scale, and "
+    "`outputs.dump_esri_ascii` writes a field with Landlab's writer, nodata (-9999) for those "
+    "values. (`jobs.write_outputs` writes `fields.nc` and the maps; from a GeoTIFF DEM also "
+    "a GeoTIFF per field, with the DEM's CRS.)",
+    """plt.figure(figsize=(5, 6))
+imshow_grid(grid, outputs.masked(grid, 'landslide__trigger_time'),
+            plot_name='trigger time [s]', color_for_closed='lightgrey')
+out = pathlib.Path(tempfile.mkdtemp())
+(out / 'trigger_time.asc').write_text(outputs.dump_esri_ascii(grid, 'landslide__trigger_time'))
+back = esri_ascii.loads((out / 'trigger_time.asc').read_text(), name='t').at_node['t']
+print(f'{int((back == outputs.NODATA).sum())} nodes never triggered (nodata in the file)')""",
+    "md:## What to try next\n\n"
     "- Your own DEM and a soil map: `jobs.load_dem(path, soil_depth_m=array)` takes one "
     "depth per node.\n"
-    "- Soil thinning with slope: `landlab_mdslide.terrain.thinned_soil_depth`.\n"
+    "- A wetter start: `antecedent_recharge_mm_per_day`; a stronger soil: `cohesion_pa`.\n"
     "- Runout laws: `rheology='coulomb'`, or `voellmy_mu` between 0.05 and 0.3 (notebook 07).",
 ]
 
@@ -1817,7 +1924,30 @@ def _execute(path, timeout_s=1800):
         kernel_name="python3",
         resources={"metadata": {"path": str(path.parent)}},
     ).execute()
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            cell.outputs = _settled(cell.outputs)
+    nb.metadata.pop("widgets", None)
     nbf.write(nb, path)
+
+
+def _settled(outputs):
+    """The outputs a reader should see: progress bars (tqdm's widgets, gone when a step
+    ends) dropped, and the printed lines they split joined again."""
+    kept = []
+    for out in outputs:
+        if "application/vnd.jupyter.widget-view+json" in out.get("data", {}):
+            continue
+        last = kept[-1] if kept else None
+        if (
+            last is not None
+            and out.output_type == last.output_type == "stream"
+            and out.name == last.name
+        ):
+            last.text += out.text
+        else:
+            kept.append(out)
+    return kept
 
 
 if __name__ == "__main__":  # importing (e.g. by pytest) must not rewrite them

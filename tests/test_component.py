@@ -1,3 +1,4 @@
+import contextlib
 import math
 
 import numpy as np
@@ -48,6 +49,13 @@ def test_blocks_start_moving_when_fs_crosses_one():
     assert abs(np.nanmin(trig) - t_cross) <= md_dt + 1e-6
 
 
+#: Input fields at the values of the keywords they replace (in the fields' units).
+KEYWORD_VALUES = {
+    "soil__internal_friction_angle": 32.0,
+    "soil__saturated_hydraulic_conductivity": 1e-5 * 86400.0,  # m/day
+}
+
+
 @pytest.mark.parametrize(("cohesion_shift", "moves"), [(-1.0, True), (+1.0, False)])
 def test_isolated_block_obeys_the_fs_written(cohesion_shift, moves):
     # one seeded core node, dry: cohesion set so that FS is just below / above 1
@@ -57,7 +65,9 @@ def test_isolated_block_obeys_the_fs_written(cohesion_shift, moves):
     mu = math.tan(math.radians(32.0))
     c_star = load * cp.G * math.cos(a) * (math.sin(a) - math.cos(a) * mu)
     c = c_star + cohesion_shift * 1e-6 * c_star
-    slider = MDShallowLandslider(grid, cohesion_pa=c, blocks_per_cell=1.0, halo_cells=0)
+    dry_unstable = pytest.warns(UserWarning, match="unstable with no water at all")
+    with dry_unstable if moves else contextlib.nullcontext():
+        slider = MDShallowLandslider(grid, cohesion_pa=c, blocks_per_cell=1.0, halo_cells=0)
     fs = grid.at_node["landslide__factor_of_safety"][4]
     assert (fs < 1.0) == moves and abs(fs - 1.0) < 1e-5
     slider.run_one_step(60.0)
@@ -184,7 +194,8 @@ def test_side_by_side_with_landslide_probability():
     grid.add_field("soil__thickness", grid.at_node["soil__depth"].copy(), at="node")
     grid.add_full("topographic__specific_contributing_area", 50.0, at="node")
     grid.add_full("rainfall__flux", 25.0, at="node")
-    slider = MDShallowLandslider(grid)
+    with pytest.warns(UserWarning, match="saturated_hydraulic_conductivity .* is used instead of"):
+        slider = MDShallowLandslider(grid)  # LandslideProbability's field, not the keyword
     for _ in range(2):  # wet, before the slide
         slider.run_one_step(3600.0)
     fs = grid.at_node["landslide__factor_of_safety"].copy()
@@ -282,8 +293,8 @@ def test_bad_field_values_are_rejected_and_change_nothing(field, value, error, m
     grid = planar()
     if field == "mass__wasting_id":
         grid.add_zeros(field, at="node", dtype=int)
-    elif field not in grid.at_node:
-        grid.add_full(field, 0.5, at="node")
+    elif field not in grid.at_node:  # at the keyword's value: no word of it
+        grid.add_full(field, KEYWORD_VALUES.get(field, 0.5), at="node")
     slider = MDShallowLandslider(grid)
     slider.run_one_step(600.0)
     if field == "mass__wasting_id" and value != int(value if np.isfinite(value) else 0):

@@ -435,6 +435,7 @@ def test_friction_in_a_kick_never_reverses_a_velocity(vx, vy, ax, ay, a_friction
     split=st.integers(0, 300),
     record_every=st.integers(1, 60),
 )
+@pytest.mark.filterwarnings("ignore:Parameters. wet friction:UserWarning")  # some draws: a point
 def test_quiescent_skip_is_bit_identical_to_stepping(
     nx,
     ny,

@@ -1,5 +1,7 @@
 """Maximum-likelihood power laws (Clauset et al. 2009) and unit-bin histograms of integers."""
 
+import warnings
+
 import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
@@ -12,7 +14,7 @@ from landlab_mdslide.analysis import (
     histogram,
     sample_power_law,
 )
-from landlab_mdslide.analysis.powerlaw import ALPHA_BOUNDS, MIN_TAIL, _hurwitz
+from landlab_mdslide.analysis.powerlaw import ALPHA_BOUNDS, MIN_TAIL
 
 N = 6000  # samples per recovery test: the standard error of alpha is (alpha - 1) / sqrt(N)
 
@@ -56,12 +58,6 @@ def test_continuous_sampler_is_pareto():
     for q in (2.5, 4.0, 10.0, 50.0):  # P(X >= q) = (q / xmin)^(1 - alpha)
         p = (q / 2.0) ** -1.5
         assert (x >= q).mean() == pytest.approx(p, abs=4 * np.sqrt(p * (1 - p) / x.size))
-
-
-def test_hurwitz_zeta_matches_scipy():
-    a = np.linspace(ALPHA_BOUNDS[0], ALPHA_BOUNDS[1], 40)[:, None]
-    q = np.concatenate([np.arange(1.0, 200.0), np.geomspace(200.0, 1e15, 100)])[None, :]
-    assert np.allclose(_hurwitz(a, q), zeta(a, q), rtol=1e-12, atol=0)
 
 
 # --- maximum likelihood --------------------------------------------------------------------
@@ -256,3 +252,21 @@ def test_discrete_switch():
     with pytest.raises(ValueError, match="whole-number"):
         histogram(k + 0.5, "power_law", discrete=True)
     assert fit_distribution(k + 0.5, "power_law").discrete is False
+
+
+@pytest.mark.parametrize("discrete", [False, True])
+@pytest.mark.parametrize("alpha", [1.5, 2.5])
+def test_the_fit_agrees_with_the_powerlaw_package(alpha, discrete):
+    """The `powerlaw` package (Alstott et al. 2014) as an oracle: the same MLE and KS x_min.
+
+    Kept as our own because it is 4-40 times faster on these samples (docs/analysis.md).
+    """
+    powerlaw = pytest.importorskip("powerlaw")
+    x = sample_power_law(alpha, 3000, discrete=discrete, seed=3)
+    ours = fit_power_law(x, discrete=discrete, n_bootstrap=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # its own divide-by-zero and deprecation warnings
+        theirs = powerlaw.Fit(x, discrete=discrete, verbose=False)
+        theirs_alpha, theirs_xmin = float(theirs.alpha), float(theirs.xmin)
+    assert -ours.exponent == pytest.approx(theirs_alpha, rel=2e-3)
+    assert ours.xmin == pytest.approx(theirs_xmin, rel=2e-3)

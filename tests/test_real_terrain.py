@@ -228,7 +228,8 @@ def test_nodata_does_not_corrupt_the_gradient_or_the_fs():
     MDShallowLandslider(reference)
     expected = reference.at_node["landslide__factor_of_safety"][grid.core_nodes]
     assert np.allclose(fs[grid.core_nodes], expected, rtol=1e-12)
-    slider.run_one_step(60.0)  # and it runs
+    with pytest.warns(UserWarning, match="no rainfall__flux"):
+        slider.run_one_step(60.0)  # and it runs, dry
     assert np.isfinite(fs[grid.core_nodes]).all()
 
 
@@ -259,9 +260,11 @@ def heterogeneous(shape=(9, 10), seed=11):
 @pytest.mark.parametrize("blocks_per_cell", [1, 2])
 def test_every_block_reads_its_own_node(blocks_per_cell):
     grid = heterogeneous()
-    slider = MDShallowLandslider(
-        grid, seed_fs=100.0, blocks_per_cell=blocks_per_cell, release="unstable"
-    )
+    # its fields, not keywords; random strengths: some nodes unstable dry
+    with pytest.warns(UserWarning, match="is used instead of|unstable with no water at all"):
+        slider = MDShallowLandslider(
+            grid, seed_fs=100.0, blocks_per_cell=blocks_per_cell, release="unstable"
+        )
     fs = grid.at_node["landslide__factor_of_safety"].copy()
     slider._seed_unstable(np.ones(grid.number_of_nodes, bool))
     terrain = slider._terrain()
@@ -280,9 +283,10 @@ def test_isolated_block_on_heterogeneous_ground_triggers_within_one_md_step():
     rain_mm_h = 20.0
     grid.add_full("rainfall__flux", rain_mm_h, at="node")
     grid.at_node["soil__internal_friction_angle"][core] = 33.0
-    slider = MDShallowLandslider(
-        grid, halo_cells=0, seed_fs=100.0, release="unstable", hydrology="paper"
-    )
+    with pytest.warns(UserWarning, match="is used instead of"):  # its fields, not keywords
+        slider = MDShallowLandslider(
+            grid, halo_cells=0, seed_fs=100.0, release="unstable", hydrology="paper"
+        )
 
     def fs_of(w):
         return slider._fs(np.full(grid.number_of_nodes, w), grid.at_node["soil__depth"])[core]
@@ -303,8 +307,10 @@ def test_thin_films_are_not_seeded_and_do_not_shrink_the_md_step():
     thin = grid.node_x < 35
     grid.at_node["soil__depth"][thin] = 1e-18
     grid.add_full("rainfall__flux", 50.0, at="node")
-    slider = MDShallowLandslider(grid, cohesion_pa=0.0)
-    dt_thick = MDShallowLandslider(plane((6, 8), 40.0)).md_dt_s
+    with pytest.warns(UserWarning, match="unstable with no water at all"):  # 40 degrees, c = 0
+        slider = MDShallowLandslider(grid, cohesion_pa=0.0)
+    with pytest.warns(UserWarning, match="unstable with no water at all"):
+        dt_thick = MDShallowLandslider(plane((6, 8), 40.0)).md_dt_s
     assert slider.md_dt_s == dt_thick
     slider.run_one_step(600.0)
     for patch in slider._patches:

@@ -35,7 +35,9 @@ def _record(total_ke, n_started, **extra):
 
 @pytest.fixture(scope="module")
 def run():
-    return BlockModel.lattice(20, 6, STICK_SLIP, seed=0).run(1000, record_every=1)
+    with pytest.warns(UserWarning, match="held in place by its kinetic friction"):
+        model = BlockModel.lattice(20, 6, STICK_SLIP, seed=0)  # the preset's point
+    return model.run(1000, record_every=1)
 
 
 # ----------------------------------------------------------------- signed and absolute

@@ -180,7 +180,8 @@ def test_paper_mode_keeps_the_water_where_it_fell():
 
 def test_the_water_table_weighs_on_the_fs_as_the_closed_form():
     grid = planar(slope_deg=25.0)
-    MDShallowLandslider(grid, antecedent_recharge_mm_per_day=3.0)
+    with pytest.warns(UserWarning, match="unstable with the water they start with"):
+        MDShallowLandslider(grid, antecedent_recharge_mm_per_day=3.0)
     core = grid.core_nodes
     at = grid.at_node
     h_w = at["soil__relative_wetness"][core] * 1.0
@@ -202,7 +203,10 @@ def test_a_wetter_start_never_raises_the_factor_of_safety():
     fs, tables = [], []
     for recharge in (0.15, 50.0, 200.0, 1000.0, 5000.0):
         grid = planar(slope_deg=30.0)
-        MDShallowLandslider(grid, antecedent_recharge_mm_per_day=recharge)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            MDShallowLandslider(grid, antecedent_recharge_mm_per_day=recharge)
+        assert all("unstable with the water they start with" in str(w.message) for w in caught)
         core = grid.core_nodes
         fs.append(grid.at_node["landslide__factor_of_safety"][core].min())
         tables.append(grid.at_node["soil__relative_wetness"][core].min())

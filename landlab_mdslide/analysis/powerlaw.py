@@ -46,7 +46,6 @@ MIN_TAIL = 20
 #: Range searched for the discrete exponent ``alpha`` (the continuous one is in closed form).
 ALPHA_BOUNDS = (1.0 + 1e-6, 6.0)
 _GRID = 33  # points per tail for the lower bounds of the KS distances (scan pruning)
-_Q_ASYMPTOTIC = 30.0  # Hurwitz zeta by its Euler-Maclaurin expansion from here on
 _EXACT_BELOW = 1e12  # discrete sampling: exact inversion below, approximation above
 
 
@@ -285,24 +284,9 @@ def _validate(samples, discrete):
     return data, bool(discrete)
 
 
-def _hurwitz(a, q):
-    """Hurwitz zeta ``sum_k (q + k)^-a``; Euler-Maclaurin for ``q >= 30`` (rel. err. < 1e-12)."""
-    a, q = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(q, dtype=float))
-    out = np.empty(a.shape)
-    big = q >= _Q_ASYMPTOTIC
-    ab, qb = a[big], q[big]
-    r = 1.0 / (qb * qb)
-    series = 1.0 - (ab + 5.0) * (ab + 6.0) * r / 40.0
-    series = 1.0 - (ab + 3.0) * (ab + 4.0) * r / 42.0 * series
-    series = 1.0 - (ab + 1.0) * (ab + 2.0) * r / 60.0 * series
-    out[big] = qb**-ab * (qb / (ab - 1.0) + 0.5 + ab / (12.0 * qb) * series)
-    out[~big] = zeta(a[~big], q[~big])
-    return out
-
-
 def _nll(alpha, m, sum_log, x0):
     """Negative log-likelihood of a discrete tail (up to a constant)."""
-    return m * np.log(_hurwitz(alpha, x0)) + alpha * sum_log
+    return m * np.log(zeta(alpha, x0)) + alpha * sum_log
 
 
 def _golden_alpha(m, sum_log, x0, iterations=56):
@@ -357,14 +341,14 @@ class _Tails:
         e_before = (self.lt[k] - lt0) / m
         v = self.u[k]
         if self.discrete:  # before u[k] means at u[k] - 1: P(X <= u - 1) = 1 - P(X >= u)
-            f_before = 1.0 - _hurwitz(alpha, v) / norm
-            f_at = 1.0 - _hurwitz(alpha, v + 1.0) / norm
+            f_before = 1.0 - zeta(alpha, v) / norm
+            f_at = 1.0 - zeta(alpha, v + 1.0) / norm
         else:
             f_before = f_at = 1.0 - (v / x0) ** (1.0 - alpha)
         return np.maximum(np.abs(e_at - f_at), np.abs(e_before - f_before)).max(axis=-1)
 
     def ks(self, x0, lt0, alpha, k0):
-        norm = _hurwitz(alpha, x0) if self.discrete else 1.0
+        norm = zeta(alpha, x0) if self.discrete else 1.0
         k = np.arange(k0, self.u.size)
         return float(self.deviation(x0, lt0, alpha, norm, k))
 
@@ -407,7 +391,7 @@ def _fit_sorted(x, discrete, xmin):
     # lower bounds: deviations at _GRID points of each tail, then exact KS where needed
     grid = np.rint(cand[:, None] + np.linspace(0.0, 1.0, _GRID) * (last - cand[:, None]))
     col = (x0[:, None], lt0[:, None], alpha[:, None])
-    norm = _hurwitz(col[2], col[0]) if discrete else 1.0
+    norm = zeta(col[2], col[0]) if discrete else 1.0
     bound = t.deviation(*col, norm, grid.astype(np.int64))
     best, best_j = np.inf, -1
     for j in np.argsort(bound, kind="stable"):
