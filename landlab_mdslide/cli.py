@@ -169,7 +169,9 @@ def _run(args) -> int:
     depth_raster = args.soil_depth is not None and not isinstance(args.soil_depth, float)
     if depth_raster and not args.dem:
         raise ValueError("--soil-depth as a raster is for a --dem; give one")
-    options = _component_options(args)
+    if depth_raster and args.soil_min_depth is not None:
+        raise ValueError("--soil-min-depth thins a soil depth in m, not a --soil-depth raster")
+    options = _component_options(args)  # checked by the component's options, before any work
     provenance = {}
     if args.dem:
         grid = jobs.load_dem(args.dem, soil_depth_m=0.0)  # bad file: ValueError
@@ -244,6 +246,9 @@ def _component_options(args):
                 f"{hint}; keywords: {', '.join(sorted(keywords))}"
             )
         options[name] = _option_value(name, text.strip(), keywords[name])
+    from .component import SliderOptions
+
+    SliderOptions(**options)  # a bad value is refused here, in the component's words
     return options
 
 
@@ -303,7 +308,8 @@ def _add_sources(grid, path):
     from . import jobs
 
     values = jobs.load_raster_like(path, grid, what="sources raster")
-    values = np.where(np.isfinite(values), values, 0.0)
+    open_nodes = grid.status_at_node != grid.BC_NODE_IS_CLOSED
+    values = np.where(np.isfinite(values) & open_nodes, values, 0.0)
     bad = (values < 0) | (values != np.round(values))
     if bad.any():
         k = int(np.flatnonzero(bad)[0])
@@ -312,7 +318,6 @@ def _add_sources(grid, path):
             f"source), got {values[k].item()!r} at node {k}"
         )
     ids = values.astype(np.int64)
-    ids[grid.status_at_node == grid.BC_NODE_IS_CLOSED] = 0
     if not ids.any():
         raise ValueError(f"sources raster {path} maps no source on an open node (no id > 0)")
     grid.add_field("mass__wasting_id", ids, at="node", clobber=True)
@@ -476,8 +481,8 @@ def _add_run(sub):
         "--soil-depth",
         type=_depth,
         default=None,
-        help="soil depth in m, 0 allowed, or with --dem an ESRI ASCII raster of depths on "
-        "its grid, e.g. a mapped landslide's depth (default: the hillslope's own; "
+        help="soil depth in m, 0 allowed, or with --dem a raster (ESRI ASCII or GeoTIFF) of "
+        "depths on its grid, e.g. a mapped landslide's depth (default: the hillslope's own; "
         f"{DEM_SOIL_DEPTH_M:g} m on a DEM, thinned with slope)",
     )
     run.add_argument(
@@ -492,7 +497,8 @@ def _add_run(sub):
     )
     run.add_argument(
         "--sources",
-        help="with --dem: ESRI ASCII raster of mapped landslide sources on the DEM's grid, "
+        help="with --dem: a raster (ESRI ASCII or GeoTIFF) of mapped landslide sources on the "
+        "DEM's grid, "
         "whole-number ids > 0 in a source (0 or nodata elsewhere), e.g. a mapped polygon",
     )
     run.add_argument(

@@ -372,10 +372,15 @@ class MDShallowLandslider(Component):
 
     The constructor checks the grid as every :meth:`run_one_step` does (and a given
     ``md_dt_s`` against the bonds' stability limit): a grid or option it refuses raises
-    ``ValueError`` or ``FieldError`` and leaves the grid as it was. Output fields already on
-    the grid must have their declared dtype (``FieldError`` otherwise) and are reset to the
-    start values: ``landslide__trigger_time`` NaN (never), the other outputs 0 / False, then
-    the factor of safety and the soil water of the start. Input fields are not touched.
+    ``ValueError`` or ``FieldError`` and leaves the grid as it was. One difference, so that
+    the component builds on all-zero inputs as Landlab's component check asks: a value no
+    soil has but harmless where nothing reads it (a density or conductivity of 0) is refused
+    at construction only on the nodes where the constructor reads it (those holding soil),
+    and at a step on every node; NaN, inf and negatives are refused always. Output fields
+    already on the grid must have their declared dtype (``FieldError`` otherwise) and are
+    reset to the start values: ``landslide__trigger_time`` NaN (never), the other outputs
+    0 / False, then the factor of safety and the soil water of the start. Input fields are
+    not touched.
 
     A step is all or nothing: besides the inputs, the fields it writes must be on the grid,
     writeable and of their declared dtype (``FieldError`` naming the field otherwise, before

@@ -138,7 +138,7 @@ def load_raster_like(path, grid, *, what="raster"):
     else:
         text = _read_dem_text(path)
         try:
-            nodata = float(esri_ascii.parse(text).get("nodata_value", np.nan))
+            nodata = float(esri_ascii.parse(text).get("nodata_value", -9999.0))
             other = esri_ascii.loads(text, name="values", at="node")
         except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
             message = " ".join(str(err).split())
@@ -208,6 +208,11 @@ def run_storm(
     >>> fields.time.values.tolist(), fields.landslide__factor_of_safety.attrs["units"]
     ([0.0, 1.0, 1.5], '-')
     """
+    for name, hours_given in (("storm_hours", storm_hours), ("dry_hours", dry_hours)):
+        if not (math.isfinite(hours_given) and hours_given >= 0):
+            raise ValueError(f"{name} must be a finite number of hours >= 0, got {hours_given!r}")
+    if storm_hours + dry_hours <= 0:
+        raise ValueError("storm_hours + dry_hours must be > 0: nothing to run")
     rain = grid.add_zeros("rainfall__flux", at="node", clobber=True)
     slider = MDShallowLandslider(grid, **component_kwargs)
     frames, hours, now = [_frame(grid)], [0.0], 0.0

@@ -387,7 +387,7 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     tick reads ">= vmax". The field is ``inf`` where nothing drives a block (no soil, or
     flat ground): those nodes are masked in the image (data filled with 0, never inf) and
     drawn in the colormap's bad colour :data:`STABLE_COLOR`, legend "stable (no soil or
-    flat)"; where they failed (``landslide__failed``) they are scars, drawn
+    flat)"; where they failed (``landslide__failed``) and hold no soil they are scars, drawn
     :data:`SCAR_COLOR` on top, legend "scar (failed, no soil left)". Closed nodes (and NaN,
     if any) are drawn :data:`CLOSED_COLOR` on top, legend "closed / no data". The FS = 1
     contour is drawn in black where the map crosses 1.
@@ -438,8 +438,10 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     fs = np.asarray(grid.at_node["landslide__factor_of_safety"], dtype=float)
     closed = _closed(grid)
     no_data = closed | np.isnan(fs) | np.isneginf(fs)
-    failed = grid.at_node["landslide__failed"] if "landslide__failed" in grid.at_node else 0
-    scar = np.isposinf(fs) & ~no_data & np.asarray(failed, dtype=bool)
+    at = grid.at_node
+    failed = np.asarray(at["landslide__failed"] if "landslide__failed" in at else 0, dtype=bool)
+    bare = np.asarray(at["soil__depth"] <= 0) if "soil__depth" in at else True
+    scar = np.isposinf(fs) & ~no_data & failed & bare
     stable = np.isposinf(fs) & ~no_data & ~scar
     shown = ~no_data & ~stable & ~scar
     clipped = np.minimum(fs, vmax)
@@ -487,14 +489,14 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
 
 
 def plot_erosion_deposition_map(grid, ax=None):
-    """Map of the soil slides removed and laid down since the start, each on its own scale.
+    """Map of the net soil slides removed or laid down since the start, each on its own scale.
 
-    ``landslide__cumulative_erosion`` in reds and ``landslide__cumulative_deposition`` in
-    blues, each scaled from 0 to its own largest value, with a colorbar each: on a real DEM
-    deposits pile up to tens of metres where the scars are a metre deep, and one scale for
-    both hides the scars. Nodes with neither are white; closed nodes
-    :data:`CLOSED_COLOR`. A node that lost and gained (a slide that crossed another's
-    deposit) shows its net change.
+    The net change ``landslide__cumulative_deposition - landslide__cumulative_erosion``:
+    where it is a loss in reds, where a gain in blues, each scaled from 0 to its own largest
+    value, with a colorbar each: on a real DEM deposits pile up to tens of metres where the
+    scars are a metre deep, and one scale for both hides the scars. Nodes of no net change
+    (untouched, or eroded and refilled as much) are white; closed nodes
+    :data:`CLOSED_COLOR`. The title counts the nodes of net loss and of net gain.
 
     Parameters
     ----------

@@ -91,12 +91,35 @@ def read_geotiff(path, what="GeoTIFF"):
             f"{what} {path} must have square, north-up cells (no rotation); its transform "
             f"is {tuple(t)[:6]}"
         )
+    _check_metres(crs, path, what)
     values = np.ma.filled(band, np.nan)[::-1].copy()
     values[~np.isfinite(values)] = np.nan
     rows = values.shape[0]
     xy = (t.c + 0.5 * t.a, t.f + rows * t.e - 0.5 * t.e)
     georeference = Georeference(crs.to_wkt() if crs else None, tuple(t.to_gdal()))
     return values, float(t.a), xy, georeference
+
+
+def _check_metres(crs, path, what):
+    """ValueError for a CRS whose horizontal unit is not the metre (degrees, feet).
+
+    The component reads cell sizes and elevations in metres; a DEM in a geographic CRS (as
+    SRTM is shipped) or in US survey feet would give wrong slopes in silence. Files with no
+    CRS are taken as metres. Elevations are not checked: say them in metres too.
+    """
+    if crs is None:
+        return
+    if crs.is_geographic:
+        raise ValueError(
+            f"{what} {path} is in a geographic CRS (cells in degrees): reproject it to a "
+            "projected CRS in metres, e.g. UTM (gdalwarp -t_srs EPSG:326NN)"
+        )
+    unit, factor = crs.linear_units_factor
+    if not np.isclose(factor, 1.0):
+        raise ValueError(
+            f"{what} {path} has cells in {unit} ({factor:g} m): reproject it to metres, and "
+            "give its elevations in metres"
+        )
 
 
 def write_geotiff(path, grid, values, georeference):

@@ -308,7 +308,7 @@ def _bounds(key):
         "max_mean_speed",
         "xmin_mle",
         "exp_beats_power",
-    ) or key.endswith(("_a1", "_degenerate")):
+    ) or key.endswith(("_a1", "_c1", "_degenerate")):
         return (0.0, math.inf)
     return (-math.inf, math.inf)
 

@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 from landlab import RasterModelGrid
@@ -266,3 +268,34 @@ def test_run_reads_a_geotiff_dem_and_writes_geotiffs_with_its_crs(tmp_path, caps
         assert CRS.from_wkt(ds.spatial_ref.attrs["crs_wkt"]) == crs
         assert ds.landslide__failed.attrs["grid_mapping"] == "spatial_ref"
         assert ds.x.values[0] == 561000.0 and ds.y.values[0] == 5120000.0
+
+
+def test_a_geotiff_in_degrees_or_feet_is_refused(tmp_path):
+    pytest.importorskip("rasterio")
+    from rasterio.crs import CRS
+
+    from landlab_mdslide import jobs, rasters
+
+    grid = RasterModelGrid((4, 5), xy_spacing=10.0)
+    for epsg, words in ((4326, "geographic CRS"), (2927, "US survey foot")):
+        path = tmp_path / f"dem_{epsg}.tif"
+        where = rasters.georeference_of(grid, CRS.from_epsg(epsg).to_wkt())
+        rasters.write_geotiff(path, grid, grid.y_of_node, where)
+        with pytest.raises(ValueError, match=words):
+            jobs.load_dem(path)
+
+
+def test_soil_min_depth_does_not_thin_a_depth_raster(tmp_path, capsys):
+    grid, dem, sources, _ = _slope_onto_a_flat(tmp_path)
+    argv = ["run", "--dem", str(dem), "--soil-depth", str(sources), "--soil-min-depth", "0.2"]
+    assert cli.main([*argv, "--out", str(tmp_path / "o")]) == 2
+    assert "not a --soil-depth raster" in capsys.readouterr().err
+
+
+def test_run_storm_refuses_hours_it_cannot_run():
+    from landlab_mdslide import jobs
+    from landlab_mdslide.synthetic import hillslope_hollow
+
+    for storm, dry in ((-1.0, 2.0), (0.0, 0.0), (math.nan, 1.0)):
+        with pytest.raises(ValueError, match="hours"):
+            jobs.run_storm(hillslope_hollow(shape=(8, 6)), storm_hours=storm, dry_hours=dry)

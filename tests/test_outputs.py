@@ -43,6 +43,7 @@ def test_every_output_shows_in_imshow_grid_on_its_own_range(stormed, name):
     fig = plt.figure()
     imshow_grid(stormed, outputs.masked(stormed, name))
     image = (fig.axes[0].images or fig.axes[0].collections)[0]
+    assert np.array_equal(np.ma.getmaskarray(image.get_array()).ravel(), ~shown)
     low, high = float(values[shown].min()), float(values[shown].max())
     if low < high:  # colours over the finite values, not +-0.1 about nothing
         assert (image.norm.vmin, image.norm.vmax) == pytest.approx((low, high))

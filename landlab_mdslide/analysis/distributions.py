@@ -48,10 +48,11 @@ with its ``reason``): least squares can end on a curve that matches a few bins b
 coefficient without bound, e.g. the flank of a Gaussian peaked far outside the data with an
 amplitude of 10^19 where the counts are below 100. Such coefficients are not results, and
 they do not even reproduce: the same data give 7.6e19 on one processor and 8.1e19 on
-another. A fit is degenerate when its covariance is not finite or, for ``gaussian`` and
-``lognormal``, when its width ``c1`` is not positive, its peak ``b1`` lies outside the binned
-range (the data see a flank, on which height, centre and width trade off without bound), or
-the peak is narrower than a bin (one bin fixes only a product of height and width). Its
+another. A fit is degenerate when its covariance is not finite or has a negative variance,
+or, for ``gaussian`` and ``lognormal``, when its width ``c1`` is not positive, its peak
+``b1`` lies outside the binned range (the data see a flank, on which height, centre and
+width trade off without bound), or the peak is narrower than a bin (one bin fixes only a
+product of height and width). Its
 goodness of fit is still what the law's best approach to the histogram achieves: well
 determined where the coefficients are not.
 """
@@ -315,6 +316,8 @@ def _degeneracy(kind, popt, pcov, x):
     """Why the histogram at ``x`` does not determine the fit ``popt`` (``""`` if it does)."""
     if not (np.isfinite(popt).all() and np.isfinite(pcov).all()):
         return "the covariance of the coefficients is not finite"
+    if (np.diag(pcov) < 0).any():
+        return "the covariance has a negative variance"
     if kind not in ("gaussian", "lognormal"):
         return ""
     centre, width = float(popt[1]), float(popt[2])
