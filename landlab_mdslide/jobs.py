@@ -76,28 +76,17 @@ def load_dem(path, soil_depth_m=1.0):
     ((4, 5), 1.2)
     """
     from landlab import RasterModelGrid
-    from landlab.io import esri_ascii
 
     from . import rasters
-    from .terrain import _read_dem_text, _soil_depth_at_nodes
+    from .terrain import _soil_depth_at_nodes
 
-    if rasters.is_geotiff(path):
-        values, dx, xy, _ = rasters.read_geotiff(path, "DEM")
-        grid = RasterModelGrid(values.shape, xy_spacing=dx, xy_of_lower_left=xy)
-        grid.add_field("topographic__elevation", values.ravel(), at="node")
-        nodata = -9999.0
-    else:
-        text = _read_dem_text(path)
-        try:
-            nodata = float(esri_ascii.parse(text).get("nodata_value", -9999.0))
-            grid = esri_ascii.loads(text, name="topographic__elevation", at="node")
-        except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
-            message = " ".join(str(err).split())
-            raise ValueError(f"bad ESRI ASCII DEM {path}: {message}") from None
-    z = grid.at_node["topographic__elevation"]
-    fill = nodata if np.isfinite(nodata) else -9999.0
-    z[~np.isfinite(z)] = fill
-    grid.set_nodata_nodes_to_closed(z, fill)
+    raster = rasters.read_raster(path, "DEM")
+    grid = RasterModelGrid(
+        raster.values.shape, xy_spacing=raster.dx, xy_of_lower_left=raster.xy_of_lower_left
+    )
+    z = np.where(np.isnan(raster.values), raster.nodata, raster.values).ravel()
+    grid.add_field("topographic__elevation", z, at="node")
+    grid.set_nodata_nodes_to_closed(grid.at_node["topographic__elevation"], raster.nodata)
     closed = grid.status_at_node == grid.BC_NODE_IS_CLOSED
     if closed.all():
         raise ValueError(f"DEM {path} has no valid cells (all are nodata)")
@@ -126,26 +115,11 @@ def load_raster_like(path, grid, *, what="raster"):
     >>> load_raster_like(path, grid).nonzero()[0].tolist()
     [5]
     """
-    from landlab.io import esri_ascii
-
     from . import rasters
-    from .terrain import _read_dem_text
 
-    if rasters.is_geotiff(path):
-        values, dx, xy, _ = rasters.read_geotiff(path, what)
-        there = (values.shape, dx, tuple(xy))
-        values = values.ravel()
-    else:
-        text = _read_dem_text(path)
-        try:
-            nodata = float(esri_ascii.parse(text).get("nodata_value", -9999.0))
-            other = esri_ascii.loads(text, name="values", at="node")
-        except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
-            message = " ".join(str(err).split())
-            raise ValueError(f"bad ESRI ASCII {what} {path}: {message}") from None
-        there = (other.shape, other.dx, tuple(other.xy_of_lower_left))
-        values = np.array(other.at_node["values"], dtype=float)
-        values[values == nodata] = np.nan
+    raster = rasters.read_raster(path, what)
+    there = (raster.values.shape, raster.dx, raster.xy_of_lower_left)
+    values = raster.values.ravel()
     here = (grid.shape, grid.dx, tuple(grid.xy_of_lower_left))
     placed = np.allclose((there[1], *there[2]), (here[1], *here[2]), rtol=0.0, atol=1e-6 * grid.dx)
     if there[0] != here[0] or not placed:
@@ -164,7 +138,7 @@ def read_georeference(path):
     """
     from . import rasters
 
-    return rasters.read_geotiff(path)[3] if rasters.is_geotiff(path) else None
+    return rasters.georeference_in(path)
 
 
 def step_ends_h(storm_hours, dry_hours):

@@ -1,10 +1,14 @@
-"""GeoTIFF rasters in and out (rasterio, the optional ``geo`` extra), their georeference kept.
+"""Rasters in and out: ESRI ASCII, and GeoTIFF (rasterio, the ``geo`` extra) with its CRS.
+
+:func:`read_raster` reads either kind as node values in Landlab's order (the one reader of
+:func:`landlab_mdslide.jobs.load_dem` and :func:`~landlab_mdslide.jobs.load_raster_like`).
 
 A GeoTIFF's rows run north to south and Landlab's nodes south to north: :func:`read_geotiff`
 flips them, and :func:`write_geotiff` flips them back. Pixel centres are the nodes, so a grid
 read from a GeoTIFF has the raster's cell size and its lower-left pixel centre as
 ``xy_of_lower_left``, and its :class:`Georeference` (the CRS and the affine transform) says
-where it lies. ESRI ASCII needs none of this (:func:`landlab_mdslide.jobs.load_dem`).
+where it lies. ESRI ASCII files are read with :mod:`landlab.io.esri_ascii` and carry no
+CRS.
 """
 
 from __future__ import annotations
@@ -40,6 +44,79 @@ class Georeference:
         if self.crs_wkt:
             attrs.update(crs_wkt=self.crs_wkt, spatial_ref=self.crs_wkt)
         return attrs
+
+
+@dataclass(frozen=True)
+class Raster:
+    """A raster's node values and where they lie (:func:`read_raster`).
+
+    ``values`` has shape ``(rows, cols)``, row 0 the southernmost, nodata as NaN;
+    ``nodata`` is the file's marker (-9999 where it gives none or a non-finite one);
+    ``georeference`` is a GeoTIFF's, ``None`` for ESRI ASCII.
+    """
+
+    values: np.ndarray
+    dx: float
+    xy_of_lower_left: tuple
+    nodata: float
+    georeference: Georeference | None
+
+
+def read_raster(path, what="raster"):
+    """Read an ESRI ASCII raster or a GeoTIFF (by its suffix) as a :class:`Raster`.
+
+    Raises
+    ------
+    ValueError
+        Naming ``what`` and the path: a file that cannot be read, a bad ESRI ASCII header
+        (:func:`landlab_mdslide.terrain._read_dem_text`), a GeoTIFF whose cells are not
+        square and north-up or not in metres.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from landlab import RasterModelGrid
+    >>> from landlab.io import esri_ascii
+    >>> grid = RasterModelGrid((2, 3), xy_spacing=10.0, xy_of_lower_left=(100.0, 0.0))
+    >>> z = grid.add_field("z", [1.0, 2.0, 3.0, 4.0, -9999.0, 6.0], at="node")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "z.asc"
+    >>> _ = path.write_text(esri_ascii.dump(grid, name="z"))
+    >>> raster = read_raster(path)
+    >>> raster.values.tolist(), raster.dx, raster.xy_of_lower_left, raster.nodata
+    ([[1.0, 2.0, 3.0], [4.0, nan, 6.0]], 10.0, (100.0, 0.0), -9999.0)
+    """
+    if is_geotiff(path):
+        values, dx, xy, georeference = read_geotiff(path, what)
+        return Raster(values, dx, xy, NODATA, georeference)
+    from landlab.io import esri_ascii
+
+    from .terrain import _read_dem_text
+
+    text = _read_dem_text(path)
+    try:
+        nodata = float(esri_ascii.parse(text).get("nodata_value", NODATA))
+        grid = esri_ascii.loads(text, name="values", at="node")
+    except (esri_ascii.EsriAsciiError, ValueError, TypeError, KeyError) as err:
+        message = " ".join(str(err).split())
+        raise ValueError(f"bad ESRI ASCII {what} {path}: {message}") from None
+    nodata = nodata if np.isfinite(nodata) else NODATA
+    values = np.array(grid.at_node["values"], dtype=float).reshape(grid.shape)
+    values[(values == nodata) | ~np.isfinite(values)] = np.nan
+    xy = tuple(float(v) for v in grid.xy_of_lower_left)
+    return Raster(values, float(grid.dx), xy, nodata, None)
+
+
+def georeference_in(path):
+    """Return the :class:`Georeference` of a GeoTIFF from its header (``None`` for others)."""
+    if not is_geotiff(path):
+        return None
+    rasterio = _rasterio()
+    with rasterio.open(path) as src:
+        return _georeference(src.crs, src.transform)
+
+
+def _georeference(crs, transform):
+    return Georeference(crs.to_wkt() if crs else None, tuple(transform.to_gdal()))
 
 
 def is_geotiff(path):
@@ -96,8 +173,7 @@ def read_geotiff(path, what="GeoTIFF"):
     values[~np.isfinite(values)] = np.nan
     rows = values.shape[0]
     xy = (t.c + 0.5 * t.a, t.f + rows * t.e - 0.5 * t.e)
-    georeference = Georeference(crs.to_wkt() if crs else None, tuple(t.to_gdal()))
-    return values, float(t.a), xy, georeference
+    return values, float(t.a), xy, _georeference(crs, t)
 
 
 def _check_metres(crs, path, what):
