@@ -20,7 +20,7 @@ from .burst import burst
 from .ledger import SoilLedger
 from .md._callers import caller_stacklevel
 from .state import read_state, write_state
-from .terrain import valid_nodes
+from .terrain import slope_as_angles, valid_nodes
 
 _INOUT_FLOATS = ("topographic__elevation", "soil__depth")
 _IN_FLOATS = (
@@ -1689,25 +1689,21 @@ class MDShallowLandslider(Component):
 
         Landlab's ``calc_slope_at_node`` returns the angle; read as a tangent it makes every
         slope gentler (30 degrees would be 27.6), and a storm that fails hundreds of nodes
-        fails none. The signature: on the core nodes steeper than
-        :data:`RADIANS_CHECK_FROM_DEG` by the surface's gradient, the field matches the
-        arctangent of the gradient, and falls short of the gradient itself, by far more.
+        fails none (:func:`~landlab_mdslide.terrain.slope_as_angles` tells them apart on the
+        core nodes steeper than :data:`RADIANS_CHECK_FROM_DEG`).
         """
         if slope_and_gradient is None or "radians slope" in self._warned:
             return
         given, gradient = (values[self._grid.core_nodes] for values in slope_and_gradient)
-        steep = (gradient > math.tan(math.radians(RADIANS_CHECK_FROM_DEG))) & (given > 0)
-        if steep.sum() < 10:
-            return  # too few steep nodes to tell an angle from a tangent
-        as_tangent = float(np.median(np.log(given[steep] / gradient[steep])))
-        as_angle = float(np.median(np.log(given[steep] / np.arctan(gradient[steep]))))
-        if not (as_tangent < -0.02 and abs(as_angle) < abs(as_tangent) / 4):
+        found = slope_as_angles(given, gradient, RADIANS_CHECK_FROM_DEG)
+        if found is None:
             return
+        n_steep, as_tangent, as_angle = found
         self._warned.add("radians slope")
         warnings.warn(
             "MDShallowLandslider: the grid field topographic__slope looks like angles in "
             "radians (Landlab's calc_slope_at_node returns those): at the "
-            f"{int(steep.sum())} core nodes steeper than {RADIANS_CHECK_FROM_DEG:g} degrees it "
+            f"{n_steep} core nodes steeper than {RADIANS_CHECK_FROM_DEG:g} degrees it "
             f"is {100 * (1 - math.exp(as_tangent)):.1f} % below the tangent of the surface's "
             f"gradient and within {100 * abs(math.expm1(as_angle)):.2f} % of its angle, but "
             "it is read as a tangent, which makes every slope gentler: store np.tan(slope), "

@@ -244,6 +244,40 @@ def thin_grid_soil(grid, depth_max_m, depth_min_m, slope_min_deg, slope_max_deg)
     grid.at_node["soil__depth"][:] = np.where(valid, depth, 0.0)
 
 
+def slope_as_angles(slope, gradient_tan, from_deg=15.0):
+    """Tell a slope field of angles in radians from one of tangents.
+
+    On the nodes whose surface gradient ``gradient_tan`` is steeper than ``from_deg`` (where
+    a tangent exceeds its angle by more than 2.4 % at 15 degrees), compare the median log
+    ratio of ``slope`` to the gradient (``as_tangent``) and to its arctangent (``as_angle``).
+    An angle field falls short of the tangent and matches the angle by far closer.
+
+    Returns
+    -------
+    tuple or None
+        ``(n_steep, as_tangent, as_angle)`` when ``slope`` holds angles; ``None`` when it
+        holds tangents, or fewer than 10 nodes are steep enough to tell.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> tan = np.tan(np.radians(np.linspace(16.0, 40.0, 20)))
+    >>> slope_as_angles(np.tan(np.arctan(tan)), tan) is None  # tangents
+    True
+    >>> n, as_tangent, as_angle = slope_as_angles(np.arctan(tan), tan)  # Landlab's radians
+    >>> n, round(as_angle, 6), as_tangent < -0.02
+    (20, 0.0, True)
+    """
+    steep = (gradient_tan > math.tan(math.radians(from_deg))) & (slope > 0)
+    if steep.sum() < 10:
+        return None
+    as_tangent = float(np.median(np.log(slope[steep] / gradient_tan[steep])))
+    as_angle = float(np.median(np.log(slope[steep] / np.arctan(gradient_tan[steep]))))
+    if not (as_tangent < -0.02 and abs(as_angle) < abs(as_tangent) / 4):
+        return None
+    return int(steep.sum()), as_tangent, as_angle
+
+
 def _check_thinning(depth_max_m, depth_min_m, slope_min_deg, slope_max_deg):
     """Validate :func:`thinned_soil_depth`'s parameters; return the two bound tangents."""
     values = {
