@@ -259,7 +259,8 @@ def test_discrete_switch():
 def test_the_fit_agrees_with_the_powerlaw_package(alpha, discrete):
     """The `powerlaw` package (Alstott et al. 2014) as an oracle: the same MLE and KS x_min.
 
-    Kept as our own because it is 4-40 times faster on these samples (docs/analysis.md).
+    Kept as our own because it is 12-20 times faster on these samples
+    (benchmarks/bench_powerlaw.py, docs/analysis.md).
     """
     powerlaw = pytest.importorskip("powerlaw")
     x = sample_power_law(alpha, 3000, discrete=discrete, seed=3)
