@@ -26,8 +26,8 @@ THIN_FROM_DEG, THIN_TO_DEG = 20.0, 45.0
 #: ``mdslide run --dem``: the soil depth (m) and the depth it thins to on steep slopes, so
 #: that the default start is not already failing: on the Mt. St. Helens DEM a uniform 1 m
 #: is unstable dry at 545 core nodes, thinned to 0.3 m at none; and the antecedent recharge
-#: of the built-in hillslope (mm/day), 0 on a DEM (0.15 failed 263 nodes of that thinned
-#: soil before any rain; 0.05, 21).
+#: of the built-in hillslope (mm/day), 0 on a DEM (0.15 left 263 nodes of that thinned soil
+#: unstable before any rain; 0.05, 23 triggered at 0 h; docs/component.md, the commands).
 DEM_SOIL_DEPTH_M, DEM_SOIL_MIN_DEPTH_M = 1.0, 0.3
 HILLSLOPE_RECHARGE_MM_PER_DAY = 0.15
 
