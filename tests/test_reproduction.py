@@ -18,11 +18,12 @@ NUMBERS = DOCS / "reproduction" / "numbers.json"
 #: only for the same processor and build: numpy and scipy dispatch on the CPU's vector
 #: units). The simulations themselves (steps, counts, speeds, shifts: one thread, numba,
 #: no fast-math) came out the same to rtol 1e-9 on an Intel AVX-512 and an AMD AVX2 machine;
-#: a fit's goodness is flat at its optimum, so R-square is compared in absolute terms; a
+#: a fit's goodness is flat at its optimum, so R-square is compared in absolute terms (the
+#: two machines' R-squares differed by 5e-6 at most, degenerate fits included); a
 #: sound fit's coefficients at rtol 1e-3 (curve_fit's and the MLE's stopping rules); a
 #: degenerate fit has no coefficients (NaN) and must stay degenerate.
 SIMULATION = {"rtol": 1e-9, "atol": 0.0}
-GOODNESS = {"rtol": 0.0, "atol": 2e-3}
+GOODNESS = {"rtol": 0.0, "atol": 1e-4}
 COEFFICIENT = {"rtol": 1e-3, "atol": 0.0}
 #: Quantities that are fitted coefficients (the others are the simulation's, or R-squares).
 COEFFICIENTS = ("b_hist", "b_mle", "_a1", "_b1", "_c1", "t_failure", "alpha")
