@@ -40,10 +40,10 @@ def rng():
 
 def pytest_report_header(config):
     """Print the fuzz harness's budget and seed at the top of every run (CI's log)."""
-    from test_fuzz import MAX_EXAMPLES, STEP_DEADLINE_S
+    from test_fuzz import MAX_EXAMPLES
 
     return (
         f"fuzz harness (tests/test_fuzz.py): hypothesis derandomize=True (fixed examples, "
         f"no database), max_examples={MAX_EXAMPLES}, numpy noise seeded from the drawn "
-        f"examples, step deadline {STEP_DEADLINE_S} s"
+        f"examples, no deadline"
     )

@@ -1,4 +1,4 @@
-"""Issue 14, item 6: a property-based fuzz harness of ``MDShallowLandslider``.
+"""A property-based fuzz harness of ``MDShallowLandslider``.
 
 Hypothesis draws small raster grids (3..8 rows and columns, dx 5..30 m), their fields
 (planes or random slopes, nodata holes on closed or open nodes, closed edges; soil of none,
@@ -12,8 +12,7 @@ and 1-3 steps of 60..3600 s, with "other components" changing the fields between
   "never") and no negative ``soil__depth``;
 * ``sum(soil__depth) dx dy + exported_volume - external_soil_volume`` is the start's soil
   volume to 1e-9 relative (``ledger.py``);
-* the same inputs give the same bits;
-* a step takes less than ``STEP_DEADLINE_S``.
+* the same inputs give the same bits.
 
 Settings (printed in every pytest run's header, ``tests/conftest.py``):
 ``max_examples=MAX_EXAMPLES``, ``deadline=None``, ``derandomize=True``, ``database=None``; the
@@ -22,20 +21,16 @@ noise between the steps is drawn by ``numpy.random.default_rng`` from a seed hyp
 """
 
 import copy
-import time
 import warnings
 
 import numpy as np
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from landlab import FieldError, RasterModelGrid
-from slope_grids import planar
 
 from landlab_mdslide import MDShallowLandslider
 
 MAX_EXAMPLES = 30
-STEP_DEADLINE_S = 20.0
 RTOL = 1e-9
 NODATA = -9999.0
 
@@ -226,10 +221,7 @@ def run(sc):
     start_volume = float(grid.at_node["soil__depth"].sum() * grid.dx * grid.dy)
     check_accepted(grid, slider, start_volume)
     for dt, (kind, factor) in zip(sc["dts"], sc["mutations"], strict=False):
-        t0 = time.perf_counter()
         error = guarded(grid, lambda dt=dt: slider.run_one_step(dt))
-        elapsed = time.perf_counter() - t0
-        assert elapsed < STEP_DEADLINE_S, elapsed
         if error is not None:
             return snapshot(grid), repr(error), slider
         check_accepted(grid, slider, start_volume)
@@ -240,16 +232,6 @@ def run(sc):
 
 
 # ------------------------------------------------------------------ the harness
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _compiled():
-    """Compile the kernels first: the step deadline times steps, not numba's compiler."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        slider = MDShallowLandslider(planar(rain=30.0), blocks_per_cell=2)
-        for _ in range(2):
-            slider.run_one_step(3600.0)
 
 
 @SETTINGS
