@@ -76,10 +76,8 @@ PAPER_TABLE2 = {
 }
 #: Which law the paper's Table 1 fits at each viscosity.
 PAPER_KE_LAW = {0.05: "gaussian", 0.01: "lognormal", 0.0: "power_law"}
-
+#: The definitions of the kinetic-energy increment compared (``analysis``).
 KE_DEFINITIONS = ("absolute", "signed", "event")
-
-
 #: Steps kept before the first trigger in a member's record.
 PRE_STEPS = 50
 
