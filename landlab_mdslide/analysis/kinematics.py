@@ -56,8 +56,8 @@ def kinetic_energy_increments(ds: xr.Dataset, definition="signed", *, retriggers
     * ``"signed"`` (the default, and what this function has always returned): the per-record
       increments ``dKE_t = KE_{t+1} - KE_t``, ``n_records - 1`` values that sum to
       ``KE_last - KE_first``.
-    * ``"absolute"``: ``|dKE_t|``, the samples ``reproduction.py`` fits for Table 1 (it then
-      drops those below a noise floor).
+    * ``"absolute"``: ``|dKE_t|``, the samples :mod:`landlab_mdslide.reproduction.measure`
+      fits for Table 1 (it then drops those below a noise floor).
     * ``"event"``: one value per event of motion, the kinetic energy it adds. An event's
       *onset* is a record ``t_on >= 1`` with an onset of motion (``n_started > 0``; see
       ``retriggers``) after a record without one. Its *end* is the record at which the kinetic
