@@ -115,7 +115,7 @@ class Probe:
         self.largest_sliding = None  # state of the largest patch seen with half its blocks moving
         self.exact = all(
             hasattr(slider, name)
-            for name in ("_run_bursts", "_seed_groups", "_entrain", "_patches", "_routing_now")
+            for name in ("_run_bursts", "_seed_groups", "_entrain", "state", "_routing_now")
         )
         if self.exact:
             self._wrap()

@@ -70,14 +70,86 @@ def factor_of_safety(slope_tan, depth_m, water_m, density, mu, cohesion_pa, g=G,
     0.5
     """
     alpha = np.arctan(slope_tan)
-    load = np.asarray(density * depth_m + WATER_DENSITY * np.asarray(water_m), dtype=float)
-    mu = mu * effective_stress_fraction(load, pore_water_m)
+    load = column_load(density, depth_m, water_m)
+    mu = effective_friction(mu, load, pore_water_m)
     resisting = cohesion_pa + load * g * np.cos(alpha) ** 2 * mu
     driving = load * g * np.cos(alpha) * np.sin(alpha)
     driving, resisting = np.broadcast_arrays(driving, resisting)
     out = np.full(driving.shape, np.inf)
     np.divide(resisting, driving, out=out, where=driving > 0)
     return out
+
+
+def column_load(density, depth_m, water_m):
+    """Return the mass per unit horizontal area (kg/m2) of a column of soil and its water.
+
+    ``rho* = rho_s z + rho_w w`` for soil of density ``rho_s`` and vertical depth ``z``
+    holding the water depth ``w``.
+
+    Examples
+    --------
+    >>> float(column_load(1800.0, 1.0, 0.2))
+    2000.0
+    """
+    return np.asarray(density * depth_m + WATER_DENSITY * np.asarray(water_m), dtype=float)
+
+
+def effective_friction(mu, load_kg_per_m2, pore_water_m):
+    """Return the friction ``mu`` times the effective-stress fraction of the water table.
+
+    The friction the block rule and the factor of safety both use: the pore pressure of a
+    slope-parallel water table ``pore_water_m`` thick takes off the normal stress
+    (:func:`effective_stress_fraction`).
+
+    Examples
+    --------
+    >>> float(effective_friction(0.4, 2000.0, 1.0))  # 0.4 x 0.5
+    0.2
+    """
+    return mu * effective_stress_fraction(load_kg_per_m2, pore_water_m)
+
+
+def voellmy_turbulence(xi_m_per_s2, depth_m):
+    """Return Voellmy's turbulent drag coefficient ``g / (xi h)`` (1/m) of soil ``depth_m``.
+
+    The drag on a block of mass ``m`` at speed ``v`` is ``m v^2`` times it (the ``m g v^2 /
+    (xi h)`` of the Voellmy law; ``xi = inf``: Coulomb, no drag). The depth is floored at
+    1e-12 m.
+
+    Examples
+    --------
+    >>> float(voellmy_turbulence(500.0, 2.0)) == G / 500.0 / 2.0
+    True
+    >>> float(voellmy_turbulence(float("inf"), 1.0))
+    0.0
+    """
+    return G / xi_m_per_s2 / np.maximum(depth_m, 1e-12)
+
+
+@dataclass(frozen=True)
+class NodeKinds:
+    """The grid's shape and the kind of each node: what finding a block's node needs.
+
+    Anything with a ``shape`` and a ``kind`` (a :class:`Terrain` too) serves
+    :meth:`~landlab_mdslide.patches.Patch.nodes_under` and the ledger.
+    """
+
+    shape: tuple
+    kind: np.ndarray
+
+
+def node_kinds(grid, status=None):
+    """Return the :data:`GROUND`, :data:`WALL` or :data:`OUTLET` kind of each node.
+
+    On the node statuses ``status`` (default: the grid's): core nodes are ground, closed
+    nodes and nodes of non-finite elevation walls, other open boundary nodes outlets.
+    """
+    status = np.asarray(grid.status_at_node if status is None else status)
+    finite = np.isfinite(grid.at_node["topographic__elevation"])
+    kind = np.full(grid.number_of_nodes, OUTLET, dtype=np.int64)
+    kind[status == grid.BC_NODE_IS_CORE] = GROUND
+    kind[(status == grid.BC_NODE_IS_CLOSED) | ~finite] = WALL
+    return kind
 
 
 def effective_stress_fraction(load_kg_per_m2, pore_water_m):
@@ -337,6 +409,7 @@ class Terrain:
         Examples
         --------
         >>> import numpy as np
+        >>> from landlab_mdslide.synthetic import uniform_terrain
         >>> t = uniform_terrain((3, 4), 10.0)
         >>> frame = PlaneFrame(15.0, 10.0, 1.0, 0.0, cos_slope=1.0)
         >>> s = t.surface(frame, (-1, 5, -1, 4))
@@ -372,35 +445,6 @@ class Terrain:
             self.shape, self.dx, self.dy, self.xy_of_lower_left, frame, window
         )
         return Surface.affine(layers, affine, bounded=True)
-
-
-def uniform_terrain(shape, dx, slope_deg=30.0, mu_s=0.6, cohesion_pa=0.0):
-    """Build a :class:`Terrain` of one slope facing ``+x``, every node ground (for examples).
-
-    Examples
-    --------
-    >>> uniform_terrain((2, 3), 10.0).kind.tolist()
-    [0, 0, 0, 0, 0, 0]
-    """
-    n = shape[0] * shape[1]
-    a = np.radians(slope_deg)
-    full = lambda v: np.full(n, float(v))  # noqa: E731
-    return Terrain(
-        tuple(shape),
-        dx,
-        dx,
-        (0.0, 0.0),
-        full(mu_s),
-        full(mu_s),
-        full(mu_s),
-        full(mu_s),
-        full(cohesion_pa),
-        full(G * np.sin(a)),
-        full(1.0),
-        full(0.0),
-        full(G * np.cos(a)),
-        np.zeros(n, np.int64),
-    )
 
 
 def node_friction(tan_phi, slope_tan, wet_ratio, dynamic_ratio, rheology_mu=None):

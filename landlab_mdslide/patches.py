@@ -128,6 +128,7 @@ def note_confinement(patch, terrain, fastest_m_per_s, elapsed_s):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> t, soil, rules = demo_inputs((6, 8))
     >>> slope = np.full(48, -0.577)  # dz/dx: facing +x
     >>> patch = new_patch(t, soil, rules, np.array([19]), 0.0, slope, np.zeros(48), np.zeros(48))
@@ -149,24 +150,6 @@ def note_confinement(patch, terrain, fastest_m_per_s, elapsed_s):
     else:
         patch.confined_for_s += elapsed_s
         patch.confined_path_m += fastest_m_per_s * elapsed_s
-
-
-def demo_inputs(shape, slope_deg=30.0, depth_m=1.0):
-    """Build the terrain, soil and rules of a uniform slope facing ``+x``.
-
-    10 m cells and 1 block per cell, for examples and tests.
-
-    Examples
-    --------
-    >>> terrain, soil, rules = demo_inputs((3, 4))
-    >>> terrain.shape, float(soil.depth_m[0]), rules.per_side
-    ((3, 4), 1.0, 1)
-    """
-    n = shape[0] * shape[1]
-    tan = math.tan(math.radians(slope_deg))
-    terrain = cp.uniform_terrain(shape, 10.0, slope_deg=slope_deg)
-    soil = BlockSoil(np.full(n, float(depth_m)), np.full(n, 1800.0), np.zeros(n), np.full(n, tan))
-    return terrain, soil, BlockRules(1, 5e6, 2000.0, 0.1, 0.01, 0.05, 0.0, 0.01)
 
 
 def window_of(nodes, shape, margin=WINDOW_MARGIN_CELLS):
@@ -230,12 +213,13 @@ class BlockRules:
     """How a node's soil becomes blocks (from the component's options).
 
     Blocks per cell side, Young's modulus and tensile strength (Pa), drag (1/s), sticking
-    speed (m/s), wetting depth (m), Voellmy's ``g / xi`` (1/m after division by the depth),
-    the MD step (s) and the contact damping ratio.
+    speed (m/s), wetting depth (m), Voellmy's turbulence coefficient ``xi`` (m/s2; ``inf``
+    for Coulomb: no drag, :func:`~landlab_mdslide.coupling.voellmy_turbulence`), the MD
+    step (s) and the contact damping ratio.
 
     Examples
     --------
-    >>> BlockRules(1, 5e6, 2000.0, 0.1, 0.01, 0.05, 9.81 / 500, 0.01).per_side
+    >>> BlockRules(1, 5e6, 2000.0, 0.1, 0.01, 0.05, 500.0, 0.01).per_side
     1
     """
 
@@ -245,7 +229,7 @@ class BlockRules:
     damping_per_s: float
     v_threshold_m_per_s: float
     wetting_depth_m: float
-    turbulence_coefficient: float  # g / xi (m/s2 over m/s2): Voellmy; 0 for Coulomb
+    voellmy_xi_m_per_s2: float  # Voellmy's xi; inf for Coulomb (no turbulent drag)
     md_dt_s: float
     contact_damping: float = 0.0
 
@@ -256,6 +240,7 @@ def block_properties(terrain, soil, rules, under):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> props = block_properties(*demo_inputs((3, 3)), np.array([4]))
     >>> float(props["volume"][0]), float(props["mass"][0])  # one 10 m cell of 1 m soil
     (100.0, 180000.0)
@@ -276,7 +261,7 @@ def block_properties(terrain, soil, rules, under):
         "plane_area": area / cos_node,
         "drag": rules.damping_per_s * mass,
         "stiffness_scale": thickness,
-        "turbulence": rules.turbulence_coefficient / np.maximum(depth, 1e-12),
+        "turbulence": cp.voellmy_turbulence(rules.voellmy_xi_m_per_s2, depth),
         "dynamic_friction": (terrain.mu_d[under], terrain.mu_dlow[under]),
     }
 
@@ -290,6 +275,7 @@ def new_patch(terrain, soil, rules, nodes, start_s, dzdx, dzdy, displacement):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> t, soil, rules = demo_inputs((6, 8))
     >>> slope = np.full(48, -0.577)  # dz/dx: facing +x
     >>> patch = new_patch(t, soil, rules, np.array([18, 19, 26, 27]), 0.0, slope,
@@ -380,6 +366,7 @@ def add_nodes(patch, terrain, soil, rules, nodes, displacement):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> t, soil, rules = demo_inputs((6, 8))
     >>> slope = np.full(48, -0.577)
     >>> patch = new_patch(t, soil, rules, np.array([18, 26]), 0.0, slope, np.zeros(48),
@@ -438,6 +425,7 @@ def drop(patch, remove):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> t, soil, rules = demo_inputs((6, 8))
     >>> patch = new_patch(t, soil, rules, np.array([18, 19]), 0.0, np.full(48, -0.577),
     ...                   np.zeros(48), np.zeros(48))
@@ -457,6 +445,7 @@ def grow(patch, terrain, window):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> t, soil, rules = demo_inputs((6, 8))
     >>> patch = new_patch(t, soil, rules, np.array([18]), 0.0, np.full(48, -0.577),
     ...                   np.zeros(48), np.zeros(48))

@@ -51,9 +51,13 @@ from . import soil_water as sw
 from .md import BlockModel
 from .patches import Patch
 
-_LEDGER_ARRAYS = ("base_m", "written_m", "dissolved_change_m", "slide_change_m")
-#: Ledger arrays newer files hold; a file without them loads them as zeros.
-_LEDGER_ARRAYS_SINCE_0_2 = ("external_change_m",)
+_LEDGER_ARRAYS = (
+    "base_m",
+    "written_m",
+    "dissolved_change_m",
+    "slide_change_m",
+    "external_change_m",
+)
 _PATCH_ARRAYS = ("origin", "volume_m3", "area_m2", "x0_map", "y0_map", "displacement_before")
 _GONE_ARRAYS = ("gone_origin", "gone_moved_m")
 _FRAME = ("origin_x", "origin_y", "dir_x", "dir_y", "cos_slope")
@@ -79,18 +83,17 @@ _PATCH_ATTRS = (
     "window",
     "slow_for_s",
     "looked_at_s",
+    "confined_for_s",
+    "confined_path_m",
 )
-#: Patch attributes that files written before them lack (read as 0 there).
-_LATER_PATCH_ATTRS = ("confined_for_s", "confined_path_m")
 _NODE_STATUSES = (0, 1, 2, 3, 4)  # core, fixed value, fixed gradient, looped, closed
 _CHECKED_VALUES = ("status_at_node", "patch_origin", "patch_gone_origin", "patch_visited_nodes")
 
 #: Root attribute marking a state file; its value is the layout version.
 FORMAT_ATTR = "landlab_mdslide_state"
 FORMAT_VERSION = 2
-#: Layout versions this version reads: 2 may hold bond flag 2 (broken since the neighbour
-#: list was built), which version 1 did not have.
-READABLE_VERSIONS = (1, 2)
+#: Layout versions this version reads.
+READABLE_VERSIONS = (FORMAT_VERSION,)
 #: Root attribute holding the hex SHA-256 of the content (:func:`content_digest_of`).
 CHECKSUM_ATTR = "landlab_mdslide_sha256"
 
@@ -137,32 +140,30 @@ def _write_groups(component, path):
             "xy_of_lower_left": list(grid.xy_of_lower_left),
         },
     )
-    infiltration_last = component._infiltration_last
-    ledger = component._ledger
+    state = component.state
+    infiltration_last = state.infiltration_last
+    ledger = state.ledger
     comp_ds = xr.Dataset(
-        {
-            name: ("node", getattr(ledger, name))
-            for name in _LEDGER_ARRAYS + _LEDGER_ARRAYS_SINCE_0_2
-        }
-        | {name: ("node", getattr(component, f"_{name}")) for name in _WATER_ARRAYS}
-        | {"released": ("node", component._released.astype(np.int8))}
+        {name: ("node", getattr(ledger, name)) for name in _LEDGER_ARRAYS}
+        | {name: ("node", getattr(state, name)) for name in _WATER_ARRAYS}
+        | {"released": ("node", state.released.astype(np.int8))}
         | (
             {"infiltration_last": ("node", infiltration_last)}
             if infiltration_last is not None
             else {}
         ),
         attrs={
-            "options": json.dumps(component._opts),
-            "time_s": component._time_s,
+            "options": json.dumps(asdict(component.options)),
+            "time_s": state.time_s,
             "exported_dissolved_m3": ledger.exported_dissolved_m3,
             "entrained_m3": ledger.entrained_m3,
             "unbooked_m3": ledger.unbooked_m3,
-            "md_dt_s": component._md_dt_s,
-            "sources_done": int(component._sources_done),
-            "n_patches_made": component._n_patches_made,
-            "n_patches": len(component._patches),
-            "water_balance": json.dumps(asdict(component._water_balance)),
-            "warned": json.dumps(sorted(component._warned)),
+            "md_dt_s": state.md_dt_s,
+            "sources_done": int(state.sources_done),
+            "n_patches_made": state.n_patches_made,
+            "n_patches": len(state.patches),
+            "water_balance": json.dumps(asdict(state.water_balance)),
+            "warned": json.dumps(sorted(state.warned)),
         },
     )
     grid_ds.to_netcdf(path, group="grid", mode="w", engine="netcdf4")
@@ -170,7 +171,7 @@ def _write_groups(component, path):
     if at_grid:  # rain at grid, as PrecipitationDistribution writes it
         xr.Dataset(at_grid).to_netcdf(path, group="at_grid", mode="a", engine="netcdf4")
     comp_ds.to_netcdf(path, group="component", mode="a", engine="netcdf4")
-    for k, patch in enumerate(component._patches):
+    for k, patch in enumerate(state.patches):
         ds = patch.model.state()
         for name in _PATCH_ARRAYS:
             ds[f"patch_{name}"] = ("patch_block", getattr(patch, name))
@@ -520,9 +521,6 @@ def _check_layout(path, content):
         raise _inconsistent(path, "grid/status_at_node holds values that are no node status")
     for name in (*_LEDGER_ARRAYS, *_WATER_ARRAYS, "released"):
         _var(path, content, "/component/", name, ("node",))
-    for name in _LEDGER_ARRAYS_SINCE_0_2:
-        if name in content["/component/"]["vars"]:
-            _var(path, content, "/component/", name, ("node",))
     for name in _COMPONENT_ATTRS:
         _attr(path, content, "/component/", name)
     try:
@@ -570,13 +568,10 @@ def _check_patch(path, content, group, shape):
             )
     _node_indices(path, f"{name_of}/patch_origin", arrays["origin"], n_nodes)
     _node_indices(path, f"{name_of}/patch_gone_origin", gone["gone_origin"], n_nodes)
-    for name in _LATER_PATCH_ATTRS:
-        if name in content[group]["attrs"]:
-            value = _attr(path, content, group, name)
-            _numbers(path, f"{name_of} attribute {name}", value, count=1)
-    if "patch_visited_nodes" in content[group]["vars"]:
-        visited = _var(path, content, group, "patch_visited_nodes", ("visited_node",))
-        _node_indices(path, f"{name_of}/patch_visited_nodes", visited, n_nodes)
+    for name in ("confined_for_s", "confined_path_m"):
+        _numbers(path, f"{name_of} attribute {name}", _attr(path, content, group, name), count=1)
+    visited = _var(path, content, group, "patch_visited_nodes", ("visited_node",))
+    _node_indices(path, f"{name_of}/patch_visited_nodes", visited, n_nodes)
     c0, c1, r0, r1 = _numbers(
         path,
         f"{name_of} attribute window",
@@ -646,56 +641,53 @@ def _build(cls, nc):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # it warned when it was made
         component = cls(grid, **json.loads(c.attrs["options"]))
-    ledger = component._ledger
-    for name in _LEDGER_ARRAYS:
-        setattr(ledger, name, c[name].values.copy())
-    for name in _LEDGER_ARRAYS_SINCE_0_2:
-        values = c[name].values.copy() if name in c else np.zeros(ledger.base_m.shape)
-        setattr(ledger, name, values)
-    for name in _WATER_ARRAYS:
-        setattr(component, f"_{name}", c[name].values.copy())
-    component._water_balance = sw.WaterBalance(**json.loads(c.attrs["water_balance"]))
-    component._warned = set(json.loads(c.attrs["warned"]))
-    component._released = c["released"].values.astype(bool)
-    if "infiltration_last" in c:
-        component._infiltration_last = c["infiltration_last"].values.copy()
-    component._time_s = float(c.attrs["time_s"])
-    component._md_dt_s = float(c.attrs["md_dt_s"])
-    ledger.exported_dissolved_m3 = float(c.attrs["exported_dissolved_m3"])
-    ledger.entrained_m3 = float(c.attrs["entrained_m3"])
-    ledger.unbooked_m3 = float(c.attrs["unbooked_m3"])
-    component._sources_done = bool(c.attrs["sources_done"])
-    component._n_patches_made = int(c.attrs["n_patches_made"])
-    patches = []
-    for k in range(int(c.attrs["n_patches"])):
-        p = _open_group(nc, f"patch_{k}")
-        frame = cp.PlaneFrame(*(float(p.attrs[f"frame_{n}"]) for n in _FRAME))
-        arrays = {name: p[f"patch_{name}"].values.copy() for name in _PATCH_ARRAYS + _GONE_ARRAYS}
-        patches.append(
-            Patch(
-                frame=frame,
-                model=BlockModel.from_state(p),
-                window=tuple(int(v) for v in p.attrs["window"]),
-                start_s=float(p.attrs["start_s"]),
-                md_dt_s=float(p.attrs["md_dt_s"]),
-                had_motion=bool(p.attrs["had_motion"]),
-                slow_for_s=float(p.attrs["slow_for_s"]),
-                looked_at_s=(
-                    None if np.isnan(p.attrs["looked_at_s"]) else float(p.attrs["looked_at_s"])
-                ),
-                # older files have no record of where their patches went
-                visited_nodes=(
-                    p["patch_visited_nodes"].values.astype(np.int64)
-                    if "patch_visited_nodes" in p
-                    else np.empty(0, np.int64)
-                ),
-                **{name: float(p.attrs.get(name, 0.0)) for name in _LATER_PATCH_ATTRS},
-                **arrays,
-            )
-        )
-    component._patches = patches
+    _restore_component_state(component.state, c)
+    component.state.patches = [
+        _patch_of(_open_group(nc, f"patch_{k}")) for k in range(int(c.attrs["n_patches"]))
+    ]
     # the fields are the saved ones, not recomputed by the constructor
     for name in g.data_vars:
         if name != "status_at_node":
             grid.at_node[name][:] = _restored(g[name])
     return component
+
+
+def _restore_component_state(state, c):
+    """Set ``state`` (a :class:`~.grid.state.SliderState`) from the group ``component``."""
+    ledger = state.ledger
+    for name in _LEDGER_ARRAYS:
+        setattr(ledger, name, c[name].values.copy())
+    for name in _WATER_ARRAYS:
+        setattr(state, name, c[name].values.copy())
+    state.water_balance = sw.WaterBalance(**json.loads(c.attrs["water_balance"]))
+    state.warned = set(json.loads(c.attrs["warned"]))
+    state.released = c["released"].values.astype(bool)
+    if "infiltration_last" in c:
+        state.infiltration_last = c["infiltration_last"].values.copy()
+    state.time_s = float(c.attrs["time_s"])
+    state.md_dt_s = float(c.attrs["md_dt_s"])
+    ledger.exported_dissolved_m3 = float(c.attrs["exported_dissolved_m3"])
+    ledger.entrained_m3 = float(c.attrs["entrained_m3"])
+    ledger.unbooked_m3 = float(c.attrs["unbooked_m3"])
+    state.sources_done = bool(c.attrs["sources_done"])
+    state.n_patches_made = int(c.attrs["n_patches_made"])
+
+
+def _patch_of(p):
+    """Rebuild a :class:`~.patches.Patch` from its group ``p``."""
+    frame = cp.PlaneFrame(*(float(p.attrs[f"frame_{n}"]) for n in _FRAME))
+    arrays = {name: p[f"patch_{name}"].values.copy() for name in _PATCH_ARRAYS + _GONE_ARRAYS}
+    return Patch(
+        frame=frame,
+        model=BlockModel.from_state(p),
+        window=tuple(int(v) for v in p.attrs["window"]),
+        start_s=float(p.attrs["start_s"]),
+        md_dt_s=float(p.attrs["md_dt_s"]),
+        had_motion=bool(p.attrs["had_motion"]),
+        slow_for_s=float(p.attrs["slow_for_s"]),
+        looked_at_s=(None if np.isnan(p.attrs["looked_at_s"]) else float(p.attrs["looked_at_s"])),
+        visited_nodes=p["patch_visited_nodes"].values.astype(np.int64),
+        confined_for_s=float(p.attrs["confined_for_s"]),
+        confined_path_m=float(p.attrs["confined_path_m"]),
+        **arrays,
+    )

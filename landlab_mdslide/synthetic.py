@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from landlab import RasterModelGrid
+
+from . import coupling as cp
+from . import patches as pt
 
 
 def hillslope_hollow(
@@ -327,3 +332,55 @@ def ridge_and_valley(
     soil = thinned_soil_depth(slope, soil_max_m, soil_min_m, thin_from_deg, thin_to_deg)
     grid.add_field("soil__depth", np.asarray(soil, dtype=float), at="node")
     return grid
+
+
+# ------------------------------------------------ patch fixtures (examples, tests)
+
+
+def uniform_terrain(shape, dx, slope_deg=30.0, mu_s=0.6, cohesion_pa=0.0):
+    """Build a :class:`~.coupling.Terrain` of one slope facing ``+x``, every node ground.
+
+    Examples
+    --------
+    >>> uniform_terrain((2, 3), 10.0).kind.tolist()
+    [0, 0, 0, 0, 0, 0]
+    """
+    n = shape[0] * shape[1]
+    a = np.radians(slope_deg)
+    full = lambda v: np.full(n, float(v))  # noqa: E731
+    return cp.Terrain(
+        tuple(shape),
+        dx,
+        dx,
+        (0.0, 0.0),
+        full(mu_s),
+        full(mu_s),
+        full(mu_s),
+        full(mu_s),
+        full(cohesion_pa),
+        full(cp.G * np.sin(a)),
+        full(1.0),
+        full(0.0),
+        full(cp.G * np.cos(a)),
+        np.zeros(n, np.int64),
+    )
+
+
+def demo_inputs(shape, slope_deg=30.0, depth_m=1.0):
+    """Build the terrain, soil and rules of a uniform slope facing ``+x``.
+
+    10 m cells and 1 block per cell, for examples and tests.
+
+    Examples
+    --------
+    >>> terrain, soil, rules = demo_inputs((3, 4))
+    >>> terrain.shape, float(soil.depth_m[0]), rules.per_side
+    ((3, 4), 1.0, 1)
+    """
+    n = shape[0] * shape[1]
+    tan = math.tan(math.radians(slope_deg))
+    terrain = uniform_terrain(shape, 10.0, slope_deg=slope_deg)
+    soil = pt.BlockSoil(
+        np.full(n, float(depth_m)), np.full(n, 1800.0), np.zeros(n), np.full(n, tan)
+    )
+    return terrain, soil, pt.BlockRules(1, 5e6, 2000.0, 0.1, 0.01, 0.05, math.inf, 0.01)

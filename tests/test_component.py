@@ -44,7 +44,7 @@ def test_blocks_start_moving_when_fs_crosses_one():
     for _ in range(int(t_cross // 1800) + 2):
         slider.run_one_step(1800.0)
     trig = grid.at_node["landslide__trigger_time"][grid.core_nodes]
-    md_dt = max(p.md_dt_s for p in slider._patches) if slider._patches else 0.05
+    md_dt = max(p.md_dt_s for p in slider.state.patches) if slider.state.patches else 0.05
     assert np.isfinite(trig).any()
     assert abs(np.nanmin(trig) - t_cross) <= md_dt + 1e-6
 

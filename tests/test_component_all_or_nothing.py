@@ -65,8 +65,8 @@ def moving(steps=2):
     for _ in range(steps):
         slider.run_one_step(2.0)
     terrain = slider._terrain()
-    assert slider.n_active_patches == 1 and slider._patches[0].model.moving.any()
-    assert (slider._patches[0].nodes_under(terrain) != slider._patches[0].origin).all()
+    assert slider.n_active_patches == 1 and slider.state.patches[0].model.moving.any()
+    assert (slider.state.patches[0].nodes_under(terrain) != slider.state.patches[0].origin).all()
     return grid, slider, start
 
 
@@ -125,7 +125,7 @@ def test_soil_zeroed_under_a_waiting_patch_stays_removed_and_is_booked():
 def test_soil_halved_under_a_moving_slide_thins_its_blocks():
     grid, slider, start = moving()
     depth = grid.at_node["soil__depth"]
-    carried = sum(float(p.volume_m3.sum()) for p in slider._patches)
+    carried = sum(float(p.volume_m3.sum()) for p in slider.state.patches)
     n_blocks = slider.n_blocks
     before = depth.copy()
     depth *= 0.5
@@ -133,7 +133,7 @@ def test_soil_halved_under_a_moving_slide_thins_its_blocks():
     slider.run_one_step(2.0)
     assert_books_balance(grid, slider, start, external)
     # the blocks standing on the halved nodes lost half their soil
-    after = sum(float(p.volume_m3.sum()) for p in slider._patches)
+    after = sum(float(p.volume_m3.sum()) for p in slider.state.patches)
     gone = slider.exported_volume
     assert slider.n_blocks <= n_blocks and after < 0.5 * carried + 1e-9 * carried
     for _ in range(3):
@@ -147,7 +147,7 @@ def test_soil_another_component_moves_from_under_blocks_is_not_created():
     grid, slider, start = moving()
     depth = grid.at_node["soil__depth"]
     terrain = slider._terrain()
-    under = np.unique(slider._patches[0].nodes_under(terrain))
+    under = np.unique(slider.state.patches[0].nodes_under(terrain))
     under = under[(under >= 0) & np.isin(under, grid.core_nodes) & (depth[under] > 0)]
     before = depth.copy()
     taken = 0.5 * depth[under]
@@ -195,17 +195,20 @@ def component_copy(slider):
     return {
         "time": slider.time,
         "water_balance": copy.deepcopy(slider.water_balance),
-        "water": [a.copy() for a in (slider._water_m, slider._unsaturated_m, slider._saturated_m)],
+        "water": [
+            a.copy()
+            for a in (slider.state.water_m, slider.state.unsaturated_m, slider.state.saturated_m)
+        ],
         "exported": slider.exported_volume,
         "external": slider.external_soil_volume,
         "entrained": slider.entrained_volume,
-        "ledger": copy.deepcopy(vars(slider._ledger)),
+        "ledger": copy.deepcopy(vars(slider.state.ledger)),
         "blocks": [
             (p.model.step, p.model.x.copy(), p.model.vx.copy(), p.volume_m3.copy(), p.window)
-            for p in slider._patches
+            for p in slider.state.patches
         ],
-        "n_patches_made": slider._n_patches_made,
-        "sources_done": slider._sources_done,
+        "n_patches_made": slider.state.n_patches_made,
+        "sources_done": slider.state.sources_done,
     }
 
 

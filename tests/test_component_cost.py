@@ -9,9 +9,9 @@ import pytest
 from landlab import RasterModelGrid
 from slope_grids import planar
 
-import landlab_mdslide.component as component
+import landlab_mdslide.grid.scheduler as scheduler
 from landlab_mdslide import MDShallowLandslider
-from landlab_mdslide.component import (
+from landlab_mdslide.grid.scheduler import (
     COST_WARNING_RATIO,
     SECONDS_PER_BLOCK_STEP,
     SECONDS_PER_STATIC_BLOCK_STEP,
@@ -38,7 +38,7 @@ def test_twenty_blocks_per_cell_are_refused_with_the_numbers_before_the_runout()
     # refuses within seconds and changes nothing
     slider = storm(blocks_per_cell=20)
     grid = slider.grid
-    before, time_s = fields_of(grid), slider._time_s
+    before, time_s = fields_of(grid), slider.state.time_s
     with warnings.catch_warnings():
         warnings.simplefilter("error", BurstCostWarning)
         with pytest.raises(BurstCostWarning) as info:
@@ -55,15 +55,15 @@ def test_twenty_blocks_per_cell_are_refused_with_the_numbers_before_the_runout()
         assert re.search(pattern, message), pattern
     ratio = float(re.search(r"about ([\d.]+) s of computing", message)[1])
     assert COST_WARNING_RATIO < ratio <= 4.05
-    assert slider._time_s == time_s and slider.n_active_patches == 0
+    assert slider.state.time_s == time_s and slider.n_active_patches == 0
     for name, values in before.items():
         assert np.array_equal(grid.at_node[name], values, equal_nan=True), name
 
 
 def test_the_warning_names_the_callers_line(monkeypatch):
     slider = storm()
-    monkeypatch.setattr(component, "COST_WARNING_RATIO", 1e-9)  # this small storm warns
-    monkeypatch.setattr(component, "_MAX_ROUND_BLOCK_STEPS", 48 * 100)  # once it moves
+    monkeypatch.setattr(scheduler, "COST_WARNING_RATIO", 1e-9)  # this small storm warns
+    monkeypatch.setattr(scheduler, "MAX_ROUND_BLOCK_STEPS", 48 * 100)  # once it moves
     with pytest.warns(BurstCostWarning) as record:
         slider.run_one_step(3600.0)
     assert record[0].filename == __file__
@@ -78,22 +78,22 @@ def test_a_stiff_soil_warns_with_its_md_step():
             BurstCostWarning, match=r"48 blocks \(48 moving\) in 1 patch, MD step 2.12e-06 s"
         ):
             slider.run_one_step(3600.0)
-    assert slider._time_s == 3600.0
+    assert slider.state.time_s == 3600.0
 
 
 def test_the_default_storm_does_not_warn_and_its_estimate_adds_up(monkeypatch):
     slider = storm()
     seen = []
-    real = component.MDShallowLandslider._jobs_cost
+    real = scheduler.jobs_cost
 
-    def spy(self, patches, target_s):
-        cost = real(self, patches, target_s)
+    def spy(patches, target_s):
+        cost = real(patches, target_s)
         blocks = [(p.model.n_blocks, int(p.model.moving.sum()), p.md_dt_s) for p in patches]
         seen.append((cost, blocks))
         return cost
 
-    monkeypatch.setattr(component.MDShallowLandslider, "_jobs_cost", spy)
-    monkeypatch.setattr(component, "_MAX_ROUND_BLOCK_STEPS", 48 * 100)  # several rounds
+    monkeypatch.setattr(scheduler, "jobs_cost", spy)
+    monkeypatch.setattr(scheduler, "MAX_ROUND_BLOCK_STEPS", 48 * 100)  # several rounds
     with warnings.catch_warnings():
         warnings.simplefilter("error", BurstCostWarning)
         slider.run_one_step(3600.0)
@@ -114,7 +114,6 @@ def test_the_default_storm_does_not_warn_and_its_estimate_adds_up(monkeypatch):
 
 
 def test_the_warning_is_given_once_and_again_when_the_cost_doubles():
-    slider = storm()
     calls = []
     cost = {
         "patches": 1,
@@ -128,8 +127,9 @@ def test_the_warning_is_given_once_and_again_when_the_cost_doubles():
     }
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", BurstCostWarning)
+        warned_ratio = 0.0
         for ratio in (0.5, 1.0, 1.5, 1.9, 2.0, 3.0, 4.0, 100.0):
-            slider._warn_on_cost({**cost, "ratio": ratio})
+            warned_ratio = scheduler.warn_on_cost({**cost, "ratio": ratio}, warned_ratio)
             calls.append(len(caught))
     # not at or below the limit, once above it, then at each doubling of the last warned
     assert calls == [0, 0, 1, 1, 1, 2, 2, 3]
@@ -141,12 +141,14 @@ def test_burst_cost_of_the_active_patches():
         slider.run_one_step(1800.0)
     assert slider.n_active_patches > 0
     cost = slider.burst_cost(100.0)
-    models = [p.model for p in slider._patches]
+    models = [p.model for p in slider.state.patches]
     assert cost["blocks"] == sum(m.n_blocks for m in models) == slider.n_blocks
     # blocks waiting to trigger cost nothing now: the quiescent skip crosses the wait
     assert cost["moving_blocks"] == 0 and cost["ratio"] == 0.0 and cost["upper_bound_s"] > 0
     # the patches stand a fraction of an MD step behind the component's clock
-    assert cost["seconds"] == pytest.approx(100.0, abs=max(p.md_dt_s for p in slider._patches))
+    assert cost["seconds"] == pytest.approx(
+        100.0, abs=max(p.md_dt_s for p in slider.state.patches)
+    )
     assert slider.burst_cost()["upper_bound_s"] == pytest.approx(0.0, abs=1e-3)
 
 
@@ -170,13 +172,13 @@ def counted_bursts(monkeypatch):
     def counting(model, water, n_steps, max_moving_steps=None):
         quiet = model.quiet_steps(n_steps) if max_moving_steps is not None else 0
         before = model.step
-        out = component.burst.__wrapped__(model, water, n_steps, max_moving_steps)
+        out = scheduler.burst.__wrapped__(model, water, n_steps, max_moving_steps)
         counts["bursts"] += 1
         counts["block_steps"] += out.n_blocks * (out.step - before - quiet)
         return out
 
-    counting.__wrapped__ = component.burst
-    monkeypatch.setattr(component, "burst", counting)
+    counting.__wrapped__ = scheduler.burst
+    monkeypatch.setattr(scheduler, "burst", counting)
     return counts
 
 
@@ -225,9 +227,9 @@ def test_a_costly_step_shows_a_bar_that_moves_per_patch_and_per_round(monkeypatc
     # first failure, so a step that seeded 19,200 blocks showed nothing at all
     slider = storm()
     RecordingBar.made = []
-    monkeypatch.setattr(component, "tqdm", RecordingBar)
-    monkeypatch.setattr(component, "PROGRESS_MIN_S", 0.0)  # this small storm counts as costly
-    monkeypatch.setattr(component, "_MAX_ROUND_BLOCK_STEPS", 48 * 100)  # rounds of 100 steps
+    monkeypatch.setattr(scheduler, "tqdm", RecordingBar)
+    monkeypatch.setattr(scheduler, "PROGRESS_MIN_S", 0.0)  # this small storm counts as costly
+    monkeypatch.setattr(scheduler, "MAX_ROUND_BLOCK_STEPS", 48 * 100)  # rounds of 100 steps
     slider.run_one_step(3600.0)
     (bar,) = RecordingBar.made
     assert bar.total == 3600 and bar.kwargs["disable"] is None  # tqdm.auto: notebooks too
@@ -238,7 +240,7 @@ def test_a_costly_step_shows_a_bar_that_moves_per_patch_and_per_round(monkeypatc
 def test_a_cheap_step_shows_no_bar(monkeypatch):
     slider = storm()
     RecordingBar.made = []
-    monkeypatch.setattr(component, "tqdm", RecordingBar)
+    monkeypatch.setattr(scheduler, "tqdm", RecordingBar)
     slider.run_one_step(3600.0)
     assert RecordingBar.made == []
 
@@ -247,16 +249,16 @@ def test_rounds_are_cut_by_their_work(monkeypatch, counted_bursts):
     # a round of a big patch ran 2,000 steps between two looks at it (and two bar updates)
     slider = storm()
     rounds = []
-    real = component.MDShallowLandslider._round_jobs
+    real = scheduler.round_jobs
 
-    def spy(self, *args):
-        jobs = real(self, *args)
+    def spy(*args):
+        jobs = real(*args)
         rounds.extend((p.model.n_blocks, moving) for p, _, _, moving in jobs)
         return jobs
 
-    monkeypatch.setattr(component.MDShallowLandslider, "_round_jobs", spy)
-    monkeypatch.setattr(component, "_MAX_ROUND_BLOCK_STEPS", 48 * 30)
+    monkeypatch.setattr(scheduler, "round_jobs", spy)
+    monkeypatch.setattr(scheduler, "MAX_ROUND_BLOCK_STEPS", 48 * 30)
     slider.run_one_step(3600.0)
     assert rounds
-    assert all(moving <= max(48 * 30 // n, component._MIN_ROUND_STEPS) for n, moving in rounds)
+    assert all(moving <= max(48 * 30 // n, scheduler.MIN_ROUND_STEPS) for n, moving in rounds)
     assert any(moving == 30 for n, moving in rounds if n == 48)

@@ -212,7 +212,7 @@ def test_md_dt_s_beyond_the_bonds_limit_is_refused_at_construction(blocks_per_ce
         grid, release="sources", blocks_per_cell=blocks_per_cell, md_dt_s=0.999 * limit
     )
     slider.run_one_step(1.0)
-    (patch,) = slider._patches
+    (patch,) = slider.state.patches
     assert limit <= patch.model.stable_dt() < 1.0001 * limit
 
 
@@ -232,7 +232,7 @@ def test_a_step_below_the_limit_seeds_on_any_slope_of_square_cells(slope_deg, az
     ids[grid.core_nodes] = 1
     slider = MDShallowLandslider(grid, release="sources", md_dt_s=0.999 * flat_limit())
     slider.run_one_step(0.5)
-    assert all(p.model.stable_dt() >= flat_limit() for p in slider._patches)
+    assert all(p.model.stable_dt() >= flat_limit() for p in slider.state.patches)
 
 
 def test_seeding_beyond_the_limit_raises_before_the_grid_changes():

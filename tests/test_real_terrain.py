@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 from landlab import RasterModelGrid
 
-from landlab_mdslide import MDShallowLandslider
-from landlab_mdslide import coupling as cp
+from landlab_mdslide import MDShallowLandslider, synthetic
 from landlab_mdslide import patches as pt
 
 DX = 10.0
@@ -115,7 +114,7 @@ def test_closed_edges_are_walls_nothing_leaves_nothing_lands_on_them():
     core = grid.status_at_node == grid.BC_NODE_IS_CORE
     east = core & (grid.node_x == grid.node_x[grid.core_nodes].max())
     assert grid.at_node["landslide__cumulative_deposition"][east].max() > 0.5
-    for patch in slider._patches:
+    for patch in slider.state.patches:
         under = patch.nodes_under(slider._terrain())
         assert not closed[under].any()
 
@@ -131,7 +130,7 @@ def slide_on_a_plane(hydrology="topmodel"):
 
 def close_three_nodes_under_the_slide(grid, slider):
     """Close three nodes under the slide's blocks; return them and the soil on them (m3)."""
-    (patch,) = slider._patches
+    (patch,) = slider.state.patches
     under = patch.nodes_under(grid)
     closing = np.unique(under)[:3]
     grid.status_at_node[closing] = grid.BC_NODE_IS_CLOSED
@@ -149,7 +148,7 @@ def test_blocks_on_nodes_closed_under_them_leave_as_exported_with_a_warning():
     assert slider.exported_volume == pytest.approx(exported + on_them, rel=1e-12)
     assert volume(grid, slider) == pytest.approx(16 * 100.0, rel=1e-12)
     assert (grid.at_node["soil__depth"][closing] == 0).all()
-    for patch in slider._patches:
+    for patch in slider.state.patches:
         assert not np.isin(patch.nodes_under(grid), closing).any()
 
 
@@ -165,20 +164,20 @@ def test_soil_removed_where_nodes_are_closed_under_a_slide_is_an_external_remova
         slider.run_one_step(1.0)
     assert slider.exported_volume == exported
     assert slider.external_soil_volume == pytest.approx(-on_them, rel=1e-12)
-    assert slider._ledger.unbooked_m3 == 0.0
+    assert slider.state.ledger.unbooked_m3 == 0.0
     assert volume(grid, slider) - slider.external_soil_volume == pytest.approx(1600.0)
 
 
 @pytest.mark.parametrize("hydrology", ["topmodel", "paper"])
 def test_blocks_do_not_walk_onto_nodes_closed_ahead_of_them(hydrology):
     grid, slider = slide_on_a_plane(hydrology)
-    (patch,) = slider._patches
+    (patch,) = slider.state.patches
     X, _ = patch.map_positions()
     column = int(X.max() // DX) + 2
     ahead = np.flatnonzero(grid.node_x // DX == column)
     grid.status_at_node[ahead] = grid.BC_NODE_IS_CLOSED
     slider.run_one_step(3.0)
-    for patch in slider._patches:
+    for patch in slider.state.patches:
         assert not np.isin(patch.nodes_under(grid), ahead).any()
 
 
@@ -268,7 +267,7 @@ def test_every_block_reads_its_own_node(blocks_per_cell):
     fs = grid.at_node["landslide__factor_of_safety"].copy()
     slider._seed_unstable(np.ones(grid.number_of_nodes, bool))
     terrain = slider._terrain()
-    (patch,) = slider._patches
+    (patch,) = slider.state.patches
     force, threshold = patch.model.loads()
     assert np.array_equal(patch.nodes_under(terrain), patch.origin)
     ratio = threshold / force
@@ -313,7 +312,7 @@ def test_thin_films_are_not_seeded_and_do_not_shrink_the_md_step():
         dt_thick = MDShallowLandslider(plane((6, 8), 40.0)).md_dt_s
     assert slider.md_dt_s == dt_thick
     slider.run_one_step(600.0)
-    for patch in slider._patches:
+    for patch in slider.state.patches:
         assert (grid.at_node["soil__depth"][patch.origin] == 0).all()
         assert not thin[patch.origin].any()
 
@@ -372,9 +371,9 @@ def test_debris_released_on_a_steep_slope_stops_on_a_fan_with_a_real_travel_angl
     top_speed = 0.0
     for _ in range(40):
         slider.run_one_step(5.0)
-        for patch in slider._patches:
+        for patch in slider.state.patches:
             top_speed = max(top_speed, float(np.hypot(patch.model.vx, patch.model.vy).max()))
-        if not slider._patches:
+        if not slider.state.patches:
             break
     assert slider.n_active_patches == 0  # came to rest
     assert slider.exported_volume == 0.0
@@ -444,7 +443,7 @@ def test_where_a_patch_went_is_saved_and_a_loaded_one_comes_to_rest_as_the_first
     slider = MDShallowLandslider(grid, release="sources")
     for _ in range(12):  # until it has circled for a while, not yet at rest
         slider.run_one_step(1.0)
-        (patch,) = slider._patches
+        (patch,) = slider.state.patches
         if patch.confined_for_s > 3.0:
             break
     assert patch.confined_for_s > 3.0 and patch.visited_nodes.size > 1
@@ -522,17 +521,17 @@ def test_patches_sliding_into_each_other_merge_and_never_overlap():
     merged = False
     for _ in range(60):
         slider.run_one_step(0.5)
-        windows = [p.window for p in slider._patches]
+        windows = [p.window for p in slider.state.patches]
         for a in range(len(windows)):  # the invariant: windows stay disjoint
             for b in range(a + 1, len(windows)):
                 assert not pt.overlap(windows[a], windows[b])
-        for patch in slider._patches:
+        for patch in slider.state.patches:
             X, Y = patch.map_positions()
             d = np.hypot(X[:, None] - X[None, :], Y[:, None] - Y[None, :])
             np.fill_diagonal(d, np.inf)
             assert d.min() > 0.5 * DX  # no two blocks ever overlap
         merged |= any(
-            ids[p.origin].min() == 1 and ids[p.origin].max() == 2 for p in slider._patches
+            ids[p.origin].min() == 1 and ids[p.origin].max() == 2 for p in slider.state.patches
         )
     assert merged
     assert abs(volume(grid, slider) - v0) < 1e-9 * v0
@@ -540,8 +539,8 @@ def test_patches_sliding_into_each_other_merge_and_never_overlap():
 
 def test_merged_models_conserve_momentum_in_a_collision():
     # two patches on flat frictionless ground, in different planes, thrown at each other
-    terrain = cp.uniform_terrain((10, 30), DX, slope_deg=0.0, mu_s=0.0)
-    rules = pt.BlockRules(1, 5e6, 1e9, 0.0, 0.0, 0.05, 0.0, 0.005)
+    terrain = synthetic.uniform_terrain((10, 30), DX, slope_deg=0.0, mu_s=0.0)
+    rules = pt.BlockRules(1, 5e6, 1e9, 0.0, 0.0, 0.05, math.inf, 0.005)
     soil = pt.BlockSoil(np.full(300, 1.0), np.full(300, 1800.0), np.zeros(300), np.zeros(300))
     disp = np.zeros(300)
     grad = np.zeros(300)
@@ -589,11 +588,11 @@ def test_a_patch_costs_its_reach_not_the_grid():
         grid.at_node["soil__depth"][ids > 0] = 1.0
         slider = MDShallowLandslider(grid, release="sources")
         slider.run_one_step(1.0)
-        (patch,) = slider._patches
+        (patch,) = slider.state.patches
         sizes.append(patch.model.surface.layers.nbytes)
         for _ in range(3):
             slider.run_one_step(2.0)
-        (patch,) = slider._patches
+        (patch,) = slider.state.patches
         c0, c1, r0, r1 = patch.window
         under = patch.nodes_under(slider._terrain())
         cols, rows = under % shape[1], under // shape[1]

@@ -8,6 +8,7 @@ from landlab import RasterModelGrid
 
 from landlab_mdslide import MDShallowLandslider
 from landlab_mdslide import soil_water as sw
+from landlab_mdslide.grid.hydrology import substep_ends
 from landlab_mdslide.synthetic import hollow_and_flanks
 
 MM_PER_DAY_AS_MM_PER_HR = 1.0 / 24.0
@@ -155,7 +156,8 @@ def test_steady_wetness_is_the_closed_form_on_a_cone_with_the_users_routing():
             if to >= 0 and to != node:
                 area[to] += share * area[node]
     assert np.allclose(area, at["drainage_area"], rtol=1e-6)
-    slope = np.hypot(*slider._gradient())
+    inputs = slider._inputs_now()
+    slope = np.hypot(inputs.dzdx, inputs.dzdy)
     closed_form = sw.steady_state_wetness(1e-3 / 86400.0, area, 10.0, 1e-5, slope)
     core = grid.core_nodes
     wetness = at["soil__relative_wetness"]
@@ -375,7 +377,7 @@ def test_soil_water_never_goes_negative_through_slides_and_dry_spells():
     for hour in range(1, 97):
         rain[:] = 3.0 if (hour % 24) < 8 else 0.0  # 8 h of 3 mm/h each day
         slider.run_one_step(3600.0)
-        lowest = min(lowest, slider._unsaturated_m.min(), slider._saturated_m.min())
+        lowest = min(lowest, slider.state.unsaturated_m.min(), slider.state.saturated_m.min())
     assert grid.at_node["landslide__failed"].any()
     assert lowest >= 0.0 and grid.at_node["soil_water__depth"].min() >= 0.0
     assert balance_error(slider) <= 1e-9 * slider.water_balance["in"]
@@ -442,12 +444,12 @@ def test_one_long_dry_step_sees_the_water_table_peak_that_hourly_steps_see():
 
 
 def test_sub_steps_double_from_the_first_and_end_with_the_step():
-    slider = MDShallowLandslider(planar())
-    hours = np.array(slider._substep_ends(0.0, 5 * 86400.0)) / 3600.0
+    options = MDShallowLandslider(planar()).options
+    hours = np.array(substep_ends(options, 0.0, 5 * 86400.0)) / 3600.0
     assert hours.tolist() == [1.0, 3.0, 7.0, 15.0, 31.0, 63.0, 120.0]
-    assert slider._substep_ends(10.0, 3600.0) == [3610.0]  # an hourly step is one step
-    paper = MDShallowLandslider(planar(), hydrology="paper")
-    assert paper._substep_ends(0.0, 86400.0) == [86400.0]
+    assert substep_ends(options, 10.0, 3600.0) == [3610.0]  # an hourly step is one step
+    paper = MDShallowLandslider(planar(), hydrology="paper").options
+    assert substep_ends(paper, 0.0, 86400.0) == [86400.0]
 
 
 @pytest.mark.parametrize("value", [0.0, -1.0, float("nan")])

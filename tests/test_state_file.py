@@ -63,9 +63,9 @@ def assert_same_state(a, b, tmp_path=None):
     assert set(a.grid.at_node) == set(b.grid.at_node)
     for name in a.grid.at_node:
         assert np.array_equal(a.grid.at_node[name], b.grid.at_node[name], equal_nan=True), name
-    assert np.array_equal(a._water_m, b._water_m) and a._time_s == b._time_s
-    assert len(a._patches) == len(b._patches)
-    for p, q in zip(a._patches, b._patches, strict=True):
+    assert np.array_equal(a.state.water_m, b.state.water_m) and a.state.time_s == b.state.time_s
+    assert len(a.state.patches) == len(b.state.patches)
+    for p, q in zip(a.state.patches, b.state.patches, strict=True):
         xr.testing.assert_identical(p.model.state(), q.model.state())
         assert np.array_equal(p.origin, q.origin) and p.window == q.window
     if tmp_path is None:
@@ -215,7 +215,7 @@ def test_flips_anywhere_fail_or_change_nothing(saved, tmp_path, length, mask):
             data.find(values.astype("<f8").tobytes()) + 8
             for values in (
                 reference.grid.at_node["topographic__elevation"],
-                reference._patches[0].model.x,
+                reference.state.patches[0].model.x,
             )
         ),
     ]  # and inside two arrays for sure
@@ -371,9 +371,9 @@ def test_files_that_are_no_state_files(tmp_path, saved):
         MDShallowLandslider.load(tmp_path / "missing.nc")
 
 
-@pytest.mark.parametrize(("version", "loads"), [(1, True), (2, True), (7, False)])
-def test_files_of_the_previous_layout_version_still_load(saved, tmp_path, version, loads):
-    # version 2 may hold bond flag 2 (broken since the list was built); 1 files have none
+@pytest.mark.parametrize(("version", "loads"), [(1, False), (2, True), (7, False)])
+def test_only_files_of_this_layout_version_load(saved, tmp_path, version, loads):
+    # layout 1 was never released: its compatibility code is gone
     path = tmp_path / "versioned.nc"
     path.write_bytes(saved[1])
     with netCDF4.Dataset(path, "a") as nc:
@@ -383,7 +383,7 @@ def test_files_of_the_previous_layout_version_still_load(saved, tmp_path, versio
     if loads:
         MDShallowLandslider.load(path)
     else:
-        with pytest.raises(ValueError, match="reads versions 1, 2"):
+        with pytest.raises(ValueError, match="reads versions 2"):
             MDShallowLandslider.load(path)
 
 
