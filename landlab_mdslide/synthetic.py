@@ -219,33 +219,10 @@ def ridge_and_valley(
     """Build a catchment of ridges, side valleys, hollows and a main channel, analytically.
 
     Rows run upslope (north, ``+y``), columns across (``x``). The elevation is the sum of
-    four smooth, deterministic terms (no random numbers), all in metres:
-
-    * a regional tilt ``regional_slope * y`` towards the lower edge, the catchment's outlet;
-    * a main valley along ``y`` in the middle of the grid, ``valley_grade * W / (2 pi) *
-      (1 - cos(2 pi (x - x_c) / W))`` (``W`` the grid's width): its flanks are steepest
-      (``valley_grade``) a quarter of the width from its axis and flatten onto ridges at
-      the side edges;
-    * side valleys across it, ``A |sin(pi y' / L)|^1.5`` with ``L =
-      side_valley_spacing_m`` and ``y' = y + meander_m sin(2 pi x / meander_wavelength_m)``
-      (valleys that wind): flat-floored valleys (the exponent 1.5 makes the floors gentle),
-      rounded ridges between them and the steepest ground on the flanks, up to about
-      ``0.93 pi A / L``. Their depth below the ridges, ``A = side_valley_relief_m (1 +
-      relief_modulation sin(2 pi (x + y / phi) / relief_wavelength_m))`` (``phi`` the
-      golden ratio, so that no two side valleys are alike), varies across the catchment (90
-      to 270 m with the defaults: flanks of 12 to 33 degrees before the other terms add to
-      them), so that the steepest ground covers a small part of it. The side-valley
-      relief fades out towards the main valley's axis (over ``L / 2``), where the side
-      valleys' floors join its floor;
-    * hollows and noses down the flanks of the side valleys, ``hollow_relief_m *
-      |sin(pi x / hollow_spacing_m)|^1.5`` scaled by ``|sin(pi y' / L)|`` (none on the
-      valley floors).
-
-    The side valleys' floors rise away from the main valley, whose floor falls to the lower
-    edge, so the channels drain to the outlet. With the defaults on 10 m cells and 1000 x 1000
-    nodes, slopes run from about 1 degree on the valley floors to 37 degrees on the steepest
-    flanks (median 18, 90th percentile 30, 99th 35 degrees). The
-    soil thins with slope by :func:`~landlab_mdslide.terrain.thinned_soil_depth` (Saulnier
+    four smooth, deterministic terms (no random numbers; :func:`ridge_and_valley_elevation`):
+    a regional tilt, a main valley along ``y``, winding side valleys across it of varying
+    depth, and hollows and noses down their flanks; the channels drain to the lower edge,
+    the outlet. The soil thins with slope (:func:`~.terrain.thinned_soil_depth`, Saulnier
     et al. 1997): ``soil_max_m`` up to ``thin_from_deg``, falling linearly in ``tan`` of the
     slope to ``soil_min_m`` at ``thin_to_deg``; the slope is the one the component sees (the
     gradient over the open nodes). The lower edge is open (fixed value), the others closed.
@@ -277,10 +254,7 @@ def ridge_and_valley(
 
     Examples
     --------
-    >>> import numpy as np
     >>> grid = ridge_and_valley(shape=(60, 50), spacing=20.0)
-    >>> grid.shape
-    (60, 50)
     >>> z = grid.at_node["topographic__elevation"].reshape(grid.shape)
     >>> bool(z[-1].mean() > z[0].mean())  # upslope is higher
     True
@@ -290,25 +264,113 @@ def ridge_and_valley(
     >>> int(grid.status_at_node[grid.nodes_at_bottom_edge][1])  # open outlet edge
     1
     """
+    terms = {name: value for name, value in locals().items() if name in _ELEVATION_TERMS}
+    rows, cols, spacing = _check_ridge_and_valley(shape, spacing, terms)
+    grid = RasterModelGrid((rows, cols), xy_spacing=spacing)
+    z = ridge_and_valley_elevation(rows, cols, spacing, **terms)
+    grid.add_field("topographic__elevation", z.ravel(), at="node")
+    grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
+    soil = _thinned_on_open_slope(grid, soil_max_m, soil_min_m, thin_from_deg, thin_to_deg)
+    grid.add_field("soil__depth", soil, at="node")
+    return grid
+
+
+def _thinned_on_open_slope(grid, *rule):
+    """Return the soil depth of the thinning ``rule`` on the slope the component sees.
+
+    The gradient over the open nodes (:func:`~.terrain.thinned_soil_depth`'s rule).
+    """
     from .terrain import surface_gradient, thinned_soil_depth, valid_nodes
 
+    z, spacing = grid.at_node["topographic__elevation"], grid.dx
+    valid = valid_nodes(grid)
+    slope_open = np.hypot(*surface_gradient(grid.shape, spacing, spacing, z, valid))
+    slope_all = np.hypot(*surface_gradient(grid.shape, spacing, spacing, z))
+    slope = np.where(valid, slope_open, slope_all)
+    return np.asarray(thinned_soil_depth(slope, *rule), dtype=float)
+
+
+#: The keywords of :func:`ridge_and_valley` that shape its elevation.
+_ELEVATION_TERMS = (
+    "regional_slope",
+    "valley_grade",
+    "side_valley_spacing_m",
+    "side_valley_relief_m",
+    "relief_modulation",
+    "relief_wavelength_m",
+    "meander_m",
+    "meander_wavelength_m",
+    "hollow_spacing_m",
+    "hollow_relief_m",
+)
+
+
+def _check_ridge_and_valley(shape, spacing, terms):
+    """Refuse a shape, spacing or terms :func:`ridge_and_valley` cannot use.
+
+    Returns the rows, columns and spacing.
+    """
     rows, cols = (int(n) for n in shape)
     if rows < 3 or cols < 3:
         raise ValueError(f"shape must be at least (3, 3), got {shape!r}")
     spacing = float(spacing)
     if not (np.isfinite(spacing) and spacing > 0):
         raise ValueError(f"spacing must be a finite number > 0, got {spacing!r}")
-    if not 0 <= relief_modulation <= 1:
-        raise ValueError(f"relief_modulation must lie in [0, 1], got {relief_modulation!r}")
-    for name, value in (
-        ("side_valley_spacing_m", side_valley_spacing_m),
-        ("hollow_spacing_m", hollow_spacing_m),
-        ("meander_wavelength_m", meander_wavelength_m),
-        ("relief_wavelength_m", relief_wavelength_m),
-    ):
-        if not value > 0:
-            raise ValueError(f"{name} must be > 0, got {value!r}")
-    grid = RasterModelGrid((rows, cols), xy_spacing=spacing)
+    modulation = terms["relief_modulation"]
+    if not 0 <= modulation <= 1:
+        raise ValueError(f"relief_modulation must lie in [0, 1], got {modulation!r}")
+    lengths = ("side_valley_spacing_m", "hollow_spacing_m", "meander_wavelength_m")
+    for name in (*lengths, "relief_wavelength_m"):
+        if not terms[name] > 0:
+            raise ValueError(f"{name} must be > 0, got {terms[name]!r}")
+    return rows, cols, spacing
+
+
+def ridge_and_valley_elevation(
+    rows,
+    cols,
+    spacing,
+    *,
+    regional_slope,
+    valley_grade,
+    side_valley_spacing_m,
+    side_valley_relief_m,
+    relief_modulation,
+    relief_wavelength_m,
+    meander_m,
+    meander_wavelength_m,
+    hollow_spacing_m,
+    hollow_relief_m,
+):
+    """Return the elevation (m, ``(rows, cols)``) of :func:`ridge_and_valley`'s catchment.
+
+    The sum of four smooth, deterministic terms (no random numbers), all in metres:
+
+    * a regional tilt ``regional_slope * y`` towards the lower edge, the catchment's outlet;
+    * a main valley along ``y`` in the middle of the grid, ``valley_grade * W / (2 pi) *
+      (1 - cos(2 pi (x - x_c) / W))`` (``W`` the grid's width): its flanks are steepest
+      (``valley_grade``) a quarter of the width from its axis and flatten onto ridges at
+      the side edges;
+    * side valleys across it, ``A |sin(pi y' / L)|^1.5`` with ``L =
+      side_valley_spacing_m`` and ``y' = y + meander_m sin(2 pi x / meander_wavelength_m)``
+      (valleys that wind): flat-floored valleys (the exponent 1.5 makes the floors gentle),
+      rounded ridges between them and the steepest ground on the flanks, up to about
+      ``0.93 pi A / L``. Their depth below the ridges, ``A = side_valley_relief_m (1 +
+      relief_modulation sin(2 pi (x + y / phi) / relief_wavelength_m))`` (``phi`` the
+      golden ratio, so that no two side valleys are alike), varies across the catchment (90
+      to 270 m with the defaults: flanks of 12 to 33 degrees before the other terms add to
+      them), so that the steepest ground covers a small part of it. The side-valley
+      relief fades out towards the main valley's axis (over ``L / 2``), where the side
+      valleys' floors join its floor;
+    * hollows and noses down the flanks of the side valleys, ``hollow_relief_m *
+      |sin(pi x / hollow_spacing_m)|^1.5`` scaled by ``|sin(pi y' / L)|`` (none on the
+      valley floors).
+
+    The side valleys' floors rise away from the main valley, whose floor falls to the lower
+    edge, so the channels drain to the outlet. With the defaults on 10 m cells and 1000 x 1000
+    nodes, slopes run from about 1 degree on the valley floors to 37 degrees on the steepest
+    flanks (median 18, 90th percentile 30, 99th 35 degrees).
+    """
     x = np.arange(cols) * spacing  # separable terms on 1-D axes, broadcast to 2-D
     y = (np.arange(rows) * spacing)[:, None]
     width = x[-1]
@@ -322,16 +384,9 @@ def ridge_and_valley(
         1.0 + relief_modulation * np.sin(2 * np.pi * (x + y / golden) / relief_wavelength_m)
     )
     hollows = np.abs(np.sin(np.pi * x / hollow_spacing_m)) ** 1.5
-    z = regional_slope * y + main + fade * (relief * side**1.5 + hollow_relief_m * hollows * side)
-    grid.add_field("topographic__elevation", z.ravel(), at="node")
-    grid.set_closed_boundaries_at_grid_edges(True, True, True, False)
-    valid = valid_nodes(grid)
-    slope_open = np.hypot(*surface_gradient(grid.shape, spacing, spacing, z.ravel(), valid))
-    slope_all = np.hypot(*surface_gradient(grid.shape, spacing, spacing, z.ravel()))
-    slope = np.where(valid, slope_open, slope_all)
-    soil = thinned_soil_depth(slope, soil_max_m, soil_min_m, thin_from_deg, thin_to_deg)
-    grid.add_field("soil__depth", np.asarray(soil, dtype=float), at="node")
-    return grid
+    return (
+        regional_slope * y + main + fade * (relief * side**1.5 + hollow_relief_m * hollows * side)
+    )
 
 
 # ------------------------------------------------ patch fixtures (examples, tests)

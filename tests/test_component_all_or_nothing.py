@@ -1,4 +1,4 @@
-"""Issue 14: no negative soil whatever other components do, and steps that are all or nothing.
+"""No negative soil whatever other components do, and steps that are all or nothing.
 
 1. Soil that another component (or the user) removes, halves or adds under active patches
    between two steps is taken in at the start of the next step: a removal takes the grid's
@@ -33,7 +33,7 @@ pytestmark = pytest.mark.filterwarnings("ignore::UserWarning")
 
 
 def waiting():
-    """The issue's slope (35 degrees, 30 mm/h, update_topography) after one hour.
+    """A slope of 35 degrees under 30 mm/h, update_topography, after one hour.
 
     ``seed_fs=1.1`` seeds the near-critical slope, whose blocks then wait to trigger: a patch
     is active between the steps (at ``seed_fs=1`` its blocks slide and dissolve within the
@@ -108,7 +108,7 @@ def assert_books_balance(grid, slider, start, external):
 
 
 def test_soil_zeroed_under_a_waiting_patch_stays_removed_and_is_booked():
-    """The issue's report: zeroed soil__depth under an active patch, then two more steps."""
+    """Zeroed soil__depth under an active patch, then two more steps."""
     grid, slider, start = waiting()
     before = grid.at_node["soil__depth"].copy()
     grid.at_node["soil__depth"][:] = 0.0

@@ -1,4 +1,4 @@
-"""Bounded cost (issue 14): a step says what its bursts cost; long quiet steps stay cheap."""
+"""Bounded cost: a step says what its bursts cost; long quiet steps stay cheap."""
 
 import math
 import re

@@ -11,6 +11,7 @@ from landlab import RasterModelGrid
 
 from landlab_mdslide import MDShallowLandslider, synthetic
 from landlab_mdslide import patches as pt
+from landlab_mdslide.grid import scheduler
 
 DX = 10.0
 
@@ -317,8 +318,25 @@ def test_thin_films_are_not_seeded_and_do_not_shrink_the_md_step():
         assert not thin[patch.origin].any()
 
 
-def test_diffuser_and_slider_loop_finishes_in_seconds():
+def test_diffuser_and_slider_loop_does_little_work(monkeypatch):
+    """The films a diffuser leaves (~1e-18 m) seed nothing: the loop's work is the slide's.
+
+    Counted in bursts and block steps (one patch of 8 bursts, 4e5 block steps), with a
+    processor-time bound 40 times the loop's 0.8 s for a runaway.
+    """
     from landlab.components import DepthDependentDiffuser, ExponentialWeatherer
+
+    counts = {"bursts": 0, "block_steps": 0}
+    real_burst = scheduler.burst
+
+    def counting(model, water, n_steps, max_moving_steps=None):
+        before = model.step
+        out = real_burst(model, water, n_steps, max_moving_steps)
+        counts["bursts"] += 1
+        counts["block_steps"] += out.n_blocks * (out.step - before)
+        return out
+
+    monkeypatch.setattr(scheduler, "burst", counting)
 
     grid = plane((20, 16), 33.0, depth=0.0, closed=(False, True, True, True))
     grid.add_zeros("bedrock__elevation", at="node")
@@ -335,12 +353,14 @@ def test_diffuser_and_slider_loop_finishes_in_seconds():
         grid, soil_transport_velocity=3e-11, soil_transport_decay_depth=0.5
     )
     slider = MDShallowLandslider(grid, update_topography=True)
-    start = time.perf_counter()
+    start = time.process_time()
     for _ in range(6):
         weatherer.calc_soil_prod_rate()
         diffuser.run_one_step(3600.0)  # leaves films of ~1e-18 m where there was no soil
         slider.run_one_step(3600.0)
-    assert time.perf_counter() - start < 30.0
+    assert time.process_time() - start < 30.0
+    assert slider.state.n_patches_made == 1  # the soil-covered part, none on the films
+    assert counts["bursts"] <= 50 and counts["block_steps"] <= 2_000_000
     assert np.isfinite(grid.at_node["landslide__factor_of_safety"][grid.core_nodes]).all()
 
 

@@ -1,4 +1,4 @@
-"""Validation at the door (issue 14): the constructor refuses what ``run_one_step`` refuses.
+"""Checks at construction: the constructor refuses what ``run_one_step`` refuses.
 
 A grid the component would refuse at its first step is refused when it is made, with the same
 message, and left as it was; a given ``md_dt_s`` beyond the bonds' stability limit is refused
@@ -119,9 +119,9 @@ def test_construction_raises_the_message_of_run_one_step(field, value, error, ma
     grid.at_node[field][7] = value
     with pytest.raises(error) as at_step:
         slider.run_one_step(600.0)
-    with pytest.raises(error) as at_door:
+    with pytest.raises(error) as at_construction:
         MDShallowLandslider(bad_grid(field, value))
-    assert str(at_door.value) == str(at_step.value)
+    assert str(at_construction.value) == str(at_step.value)
 
 
 @pytest.mark.parametrize(
@@ -219,7 +219,7 @@ def test_md_dt_s_beyond_the_bonds_limit_is_refused_at_construction(blocks_per_ce
 @pytest.mark.parametrize("slope_deg", [20.0, 45.0, 70.0])
 @pytest.mark.parametrize("azimuth_deg", [0.0, 30.0])
 def test_a_step_below_the_limit_seeds_on_any_slope_of_square_cells(slope_deg, azimuth_deg):
-    """No uniform slope is stiffer than flat ground: the door's bound is the binding one."""
+    """No uniform slope is stiffer than flat ground: the constructor's bound is the binding one."""
     grid = RasterModelGrid((9, 9), xy_spacing=DX)
     tan, az = math.tan(math.radians(slope_deg)), math.radians(azimuth_deg)
     grid.add_field(
@@ -236,7 +236,7 @@ def test_a_step_below_the_limit_seeds_on_any_slope_of_square_cells(slope_deg, az
 
 
 def test_seeding_beyond_the_limit_raises_before_the_grid_changes():
-    """A geometry stiffer than flat ground, past the door, stops the step with nothing written.
+    """A geometry stiffer than flat ground, past the constructor, stops the step unwritten.
 
     A ``topographic__slope`` field of 0 on a surface of gradient 3 makes flat-ground blocks
     on a steep patch plane: more neighbours within the bond range than on flat ground.
