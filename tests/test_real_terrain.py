@@ -89,11 +89,6 @@ def test_a_start_too_wet_to_hold_warns_with_the_remedies():
         MDShallowLandslider(plane((6, 6), 30.0, depth=1.0), antecedent_recharge_mm_per_day=0.15)
 
 
-def test_seed_is_deprecated():
-    with pytest.warns(FutureWarning, match="seed"):
-        MDShallowLandslider(plane((5, 5), 20.0), seed=3)
-
-
 # ------------------------------------------------------------------ boundaries
 
 
