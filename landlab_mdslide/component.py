@@ -445,9 +445,9 @@ class MDShallowLandslider(Screen, SoilWater, PatchKeeping, Bursts, WriteBack, Co
         """
         dt = fd.check_dt(dt)
         state = self._state
-        fd.check_inputs(  # nothing changes before the inputs are known to be good
-            self._grid, self._options, self._info, state.infiltration_last, state.warned, True
-        )
+        o, last = self._options, state.infiltration_last
+        # nothing changes before the inputs are known to be good
+        fd.check_inputs(self._grid, o, self._info, last, state.warned, step=True)
         self._inputs = None  # the fields may have changed since the last step
         saved = save_step_state(self, written_fields(self._info, self._options))
         try:
