@@ -85,7 +85,6 @@
 # |---|---|---|---|---|
 # | `update_topography` | `None` | – | None: True when the grid has `bedrock__elevation` | move `topographic__elevation` with the soil (needed with DepthDependentDiffuser) |
 # | `client` | `None` | – | a `dask.distributed.Client` or address | patch bursts as Dask tasks, the same bits |
-# | `seed` | `None` | – | deprecated | no effect (FutureWarning) |
 
 # %%
 import os

@@ -105,7 +105,7 @@ def test_grid_patches_carry_only_the_block_fields():
         for _ in range(2):
             slider.run_one_step(1800.0)
     assert slider.n_active_patches > 0
-    for patch in slider._patches:
+    for patch in slider.state.patches:
         p = patch.model.params
         assert type(p) is BlockParameters
         assert p.dt == slider.md_dt_s and p.viscosity == 0.0
