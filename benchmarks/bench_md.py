@@ -181,29 +181,26 @@ def pass_times(n_blocks=10**4, warm_steps=300, repeat=20):
     the bonds' forces and the gather), and one rebuild of the neighbour list.
     """
     from landlab_mdslide.md import _kernels as K
+    from landlab_mdslide.md.arrays import Neighbours
 
     nx, ny = lattice_shape(n_blocks)
     model = BlockModel.lattice(nx, ny, SLIDING, seed=1, threads=1)
     model.advance(warm_steps)
     passes = K.advance_serial.py_func.__globals__  # the serial build's passes
-    geom = K._geom_tuple(model.surface.geometry)
-    kin, led, n = model._kin, model._ledger, model.n_blocks
-    vh = model.vx.copy(), model.vy.copy()  # half-step velocities: scratch of the passes
-    fb = np.zeros(model._bonds.i.size), np.zeros(model._bonds.i.size)  # the kernels' bonds
+    system, led, n = model._system(), model._ledger, model.n_blocks
+    kin, blocks, bonds, ground, params = system
+    scratch = model._scratch()._replace(vhx=model.vx.copy(), vhy=model.vy.copy())
+    nbrs = Neighbours(led.nbr_ptr, led.nbr_j)
     r_list = SLIDING.cutoff * (1 + 1e-9) + 0.3 * SLIDING.spacing
-    near = np.zeros((1, 1), np.uint8)  # no walls: unused
-    zones, bonds, fparams = model.surface.zones, model._bonds, model._fparams
-    forces = (model._blocks, zones, geom, bonds, led.nbr_ptr, led.nbr_j, fparams, False, near)
+
+    def forces(recompute):
+        now = K.Now(model.step + 1, recompute, led.clock)
+        return passes["_forces_and_update"](now, *system, nbrs, scratch)
+
     calls = {
-        "kick_and_drift": lambda: passes["_kick_drift"](
-            kin, *vh, fparams, zones, geom, False, near, 1.0
-        ),
-        "stick_slip": lambda: passes["_forces_and_update"](
-            model.step + 1, led.clock, False, kin, *vh, *forces, *fb
-        ),
-        "forces_and_stick_slip": lambda: passes["_forces_and_update"](
-            model.step + 1, led.clock, True, kin, *vh, *forces, *fb
-        ),
+        "kick_and_drift": lambda: passes["_kick_drift"](kin, ground, params, scratch),
+        "stick_slip": lambda: forces(False),
+        "forces_and_stick_slip": lambda: forces(True),
         "neighbour_rebuild": lambda: passes["_build_neighbours"](
             model.x, model.y, r_list, bonds, led.nbr_ptr, led.nbr_j
         ),
@@ -218,17 +215,8 @@ def pass_times(n_blocks=10**4, warm_steps=300, repeat=20):
     return out
 
 
-def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
-    """ns per block of a stripped step on the sliding lattice: what any kernel must do.
-
-    Three loops over the same arrays as :func:`pass_times` (the lattice in motion): the bonds'
-    2-1 force (positions and rest length read through the bond ends, one square root and one
-    division per bond, no breaking and no flags), each block's gather of its bonds' forces
-    (no contacts), and per block the zone lookup, gravity, dynamic friction and one kick and
-    drift (one square root, three divisions: no stick/slip, no wetting, no drag), each the
-    fastest of five batches. A kernel with the full physics costs more than their sum, which
-    is to be read against 3x LAMMPS.
-    """
+def _floor_loops():
+    """Compile the three stripped loops of :func:`step_floor`."""
     from numba import njit
 
     from landlab_mdslide.md import _kernels as K
@@ -276,6 +264,21 @@ def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
             x[i] += dt * vx[i]
             y[i] += dt * vy[i]
 
+    return bonds, gather, kick_drift
+
+
+def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
+    """ns per block of a stripped step on the sliding lattice: what any kernel must do.
+
+    Three loops over the same arrays as :func:`pass_times` (the lattice in motion): the bonds'
+    2-1 force (positions and rest length read through the bond ends, one square root and one
+    division per bond, no breaking and no flags), each block's gather of its bonds' forces
+    (no contacts), and per block the zone lookup, gravity, dynamic friction and one kick and
+    drift (one square root, three divisions: no stick/slip, no wetting, no drag), each the
+    fastest of five batches. A kernel with the full physics costs more than their sum, which
+    is to be read against 3x LAMMPS.
+    """
+    bonds, gather, kick_drift = _floor_loops()
     nx, ny = lattice_shape(n_blocks)
     model = BlockModel.lattice(nx, ny, SLIDING, seed=1, threads=1)
     model.advance(warm_steps)
@@ -294,9 +297,9 @@ def step_floor(n_blocks=10**4, warm_steps=300, repeat=20):
             fy,
             model.mass,
             model.surface.zones,
-            geom[K.G_A0],
-            geom[K.G_B0],
-            geom[K.G_AX],
+            geom.a0,
+            geom.b0,
+            geom.ax,
             1e-3,
         ),
     }
@@ -390,7 +393,28 @@ def main(argv=None):
     )
     parser.add_argument("--json", help="also write the results to this JSON file")
     args = parser.parse_args(argv)
+    rows = _model_rows(args)
+    _lammps_rows(args, rows)
+    for row in rows:
+        row.pop("final_x", None)
+    result = {
+        "machine": {
+            "python": sys.version.split()[0],
+            "platform": platform.platform(),
+            "processor": platform.processor() or platform.machine(),
+        },
+        "date": time.strftime("%Y-%m-%d"),
+        "rows": rows,
+        **_extras(rows, args.repeat),
+    }
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(result, f, indent=2)
+    return result
 
+
+def _model_rows(args):
+    """Time the block model's cases at every size (and thread count from the parallel size)."""
     rows = []
     for case, params, skip in (("sliding", SLIDING, True), ("static", STATIC, False)):
         for n in args.sizes:
@@ -412,6 +436,11 @@ def main(argv=None):
                         f"         {threads} threads: {row['speedup']:.2f}x one thread, "
                         f"same bits: {row['same_bits_as_1_thread']}"
                     )
+    return rows
+
+
+def _lammps_rows(args, rows):
+    """Time LAMMPS on the design's anchor sizes, when it is installed, into ``rows``."""
     for n in args.sizes:
         if n < 10**4 or n > 10**5:
             continue  # the design's anchor range
@@ -430,9 +459,11 @@ def main(argv=None):
         )
         row["sliding_over_lammps"] = ours["particle_steps_per_s"] / row["particle_steps_per_s"]
         print(f"         sliding, one thread, over LAMMPS: {row['sliding_over_lammps']:.2f}x")
-    for row in rows:
-        row.pop("final_x", None)
-    q = quiescent_phase(args.repeat)
+
+
+def _extras(rows, repeat):
+    """Time and print the quiescent phase, the passes, the floor, the FS screen and memory."""
+    q = quiescent_phase(repeat)
     print(
         f"quiescent phase of the paper run ({q['blocks']} blocks, {q['steps']} steps to the "
         f"first trigger): {q['seconds'] * 1e3:.3f} ms"
@@ -470,24 +501,13 @@ def main(argv=None):
         f"model state: {memory['bytes_per_block']:.0f} bytes per block (+ surface raster "
         f"{memory['surface_bytes_per_block']:.0f} bytes per block on the paper lattice)"
     )
-    result = {
-        "machine": {
-            "python": sys.version.split()[0],
-            "platform": platform.platform(),
-            "processor": platform.processor() or platform.machine(),
-        },
-        "date": time.strftime("%Y-%m-%d"),
-        "rows": rows,
+    return {
         "quiescent": q,
         "passes": parts,
         "floor": floor,
         "fs_screen": screen,
         "state_memory": memory,
     }
-    if args.json:
-        with open(args.json, "w") as f:
-            json.dump(result, f, indent=2)
-    return result
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-"""BlockParameters (issue 13): what the block model itself uses, apart from the paper preset."""
+"""BlockParameters: what the block model itself uses, apart from the paper preset."""
 
 import math
 import warnings
@@ -79,13 +79,13 @@ def test_the_block_fields_alone_run_the_same_bits():
     assert (model.water == 0.0).all()
 
 
-def test_a_block_model_state_round_trips_and_older_files_still_load():
+def test_a_block_model_state_round_trips_with_the_type_of_its_parameters():
     model = kicked_pair(PAPER.block, surface=a_plane(), water_rate=1e-3, water_ref=0.2)
     model.advance(50)
     state = model.state()
     again = BlockModel.from_state(state)
     assert type(again.params) is BlockParameters and again.params == model.params
-    # files written before the split carry a whole Parameters, whatever the model used
+    # a state that carries a whole Parameters loads with Parameters
     older = state.copy()
     older.attrs.update(PAPER.replace(**PAPER.block.to_attrs()).to_attrs())
     old = BlockModel.from_state(older)

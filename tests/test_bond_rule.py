@@ -13,7 +13,6 @@ import xarray as xr
 
 from landlab_mdslide.analysis.kinematics import mean_moving_speed
 from landlab_mdslide.md import PAPER, BlockModel, Parameters
-from landlab_mdslide.md import _kernels as K
 from landlab_mdslide.md import _reference as ref
 
 SQUARE_X = np.array([0.0, 0.0, 1.0, 1.0])
@@ -74,7 +73,7 @@ def test_default_is_the_rest_rule_bit_for_bit():
     assert Parameters() == Parameters(bond_rule="rest") == PAPER
     a = BlockModel.lattice(20, 10, PAPER, seed=0)
     b = BlockModel.lattice(20, 10, PAPER.replace(bond_rule="rest"), seed=0)
-    assert a._fparams[K.BOND_RULE] == 0.0
+    assert a.state().fparams.values[-1] == 0.0  # the saved rule: its index
     ds_a, ds_b = a.run(500), b.run(500)
     xr.testing.assert_identical(ds_a, ds_b)
     for name in ds_a.data_vars:
@@ -92,7 +91,7 @@ def test_literal_rule_state_round_trip_continues_bit_for_bit(tmp_path):
     part.state().to_netcdf(path)
     with xr.open_dataset(path) as saved:
         resumed = BlockModel.from_state(saved.load())
-    assert resumed.params == params and resumed._fparams[K.BOND_RULE] == 1.0
+    assert resumed.params == params and resumed.state().fparams.values[-1] == 1.0
     rest = resumed.run(500, record_every=5)
     tail = full.isel(time=slice(full.sizes["time"] - rest.sizes["time"], None))
     for name in ("x", "y", "vx", "vy", "moving", "kinetic_energy", "n_broken"):
@@ -100,16 +99,15 @@ def test_literal_rule_state_round_trip_continues_bit_for_bit(tmp_path):
     assert resumed.n_broken == whole.n_broken > part.n_broken  # bonds broke after the save
 
 
-def test_a_state_saved_before_the_rule_existed_loads_as_the_rest_rule():
-    model = BlockModel.lattice(20, 8, PAPER, seed=5)
-    model.run(400, record_every=400)
-    old = model.state()
-    del old.attrs["bond_rule"]
-    old = old.isel(fparams_dim=slice(0, K.N_FPARAMS - 1))  # the 11 slots of an older file
-    resumed = BlockModel.from_state(old)
-    assert resumed.params == PAPER and resumed._fparams.size == K.N_FPARAMS
-    a, b = model.run(300), resumed.run(300)
-    assert a.x.values.tobytes() == b.x.values.tobytes()
+def test_a_state_without_the_rule_is_refused():
+    model = BlockModel.lattice(4, 3, PAPER, seed=5)
+    state = model.state()
+    del state.attrs["bond_rule"]
+    with pytest.raises(ValueError, match="bond_rule"):
+        BlockModel.from_state(state)
+    short = model.state().isel(fparams_dim=slice(0, 11))  # a slot short
+    with pytest.raises(ValueError, match="fparams"):
+        BlockModel.from_state(short)
 
 
 @pytest.mark.parametrize("rule", ["rest", "cutoff"])
@@ -122,7 +120,7 @@ def test_added_and_kept_blocks_follow_the_rule(free_params, rule):
     assert _broken_rest_lengths(model) == pytest.approx(expected)
     model.remove_blocks([True, True, False, False, False, False])
     assert model.n_bonds == 6 and model.n_broken == len(expected)
-    assert model._fparams[K.BOND_RULE] == float(rule == "cutoff")
+    assert model.state().fparams.values[-1] == float(rule == "cutoff")
     model.advance(20)  # the axial bonds of the square still hold
     assert _broken_rest_lengths(model) == pytest.approx(expected)
 

@@ -4,6 +4,7 @@ import xarray as xr
 
 from landlab_mdslide.md import BlockModel, Parameters
 from landlab_mdslide.md import _reference as ref
+from landlab_mdslide.md.arrays import Neighbours
 from landlab_mdslide.md.model import SKIN_FRACTION
 from landlab_mdslide.md.parameters import CUTOFF_TOLERANCE
 from landlab_mdslide.md.surface import Surface
@@ -288,7 +289,7 @@ def test_bonds_broken_and_listed_leave_the_bond_pass_with_the_same_bits(
     # a jostled lattice whose bonds break: once most of them are broken and listed as
     # contacts, the kernels' bonds leave them out (their force there is 0); every bit of the
     # run is that of a model that keeps them all, and bonds() and state() still hold them
-    from landlab_mdslide.md import model as model_module
+    from landlab_mdslide.md import running as model_module
 
     def jostled():
         rng = np.random.default_rng(7)
@@ -371,13 +372,13 @@ def test_a_pending_broken_pair_gets_the_listed_contact_force_bit_for_bit(free_pa
         (K.BOND_BROKEN, np.array([0, 1, 2], np.int32), np.array([1, 0], np.int32)),
     ):
         bonds = model._bonds._replace(alive=np.full(1, flag, np.uint8))
-        fx, fy = np.zeros(2), np.zeros(2)
+        kin = model._kin._replace(fx=np.zeros(2), fy=np.zeros(2))
         broken = K.pair_forces(
-            model.x, model.y, model.vx, model.vy, fx, fy, model._blocks, bonds,
-            nbr_ptr, nbr_j, model._fparams, np.zeros(4, np.int64),
+            kin, model._blocks, bonds, Neighbours(nbr_ptr, nbr_j), model._step_params,
+            np.zeros(4, np.int64),
         )  # fmt: skip
         assert broken == 0
-        forces.append((fx, fy))
+        forces.append((kin.fx, kin.fy))
     (fx_pending, fy_pending), (fx_listed, fy_listed) = forces
     np.testing.assert_array_equal(fx_pending, fx_listed)
     np.testing.assert_array_equal(fy_pending, fy_listed)
@@ -387,16 +388,16 @@ def test_a_pending_broken_pair_gets_the_listed_contact_force_bit_for_bit(free_pa
 def test_zones_near_a_wall_are_the_walls_and_their_eight_neighbours():
     # blocks in a zone marked 0 skip their wall checks: every zone that a move shorter than
     # the zone length can take a block into a wall from must be marked
-    from landlab_mdslide.md import _kernels as K
+    from landlab_mdslide.md import zones as Z
 
-    surf = np.zeros((6, 5, len(K.LAYERS)))
-    surf[0, 4, K.WALL] = 1.0  # a corner wall
-    surf[3, 2, K.WALL] = 1.0
-    surf[5, 0, K.WALL] = 2.0  # an outlet is no wall
-    geom = K._geom_tuple(np.array([0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]))
-    near = K._walls_near(surf, geom, 0.5)
+    surf = np.zeros((6, 5, len(Z.LAYERS)))
+    surf[0, 4, Z.WALL] = 1.0  # a corner wall
+    surf[3, 2, Z.WALL] = 1.0
+    surf[5, 0, Z.WALL] = 2.0  # an outlet is no wall
+    geom = Z.ZoneMap(False, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0, 0, False)
+    near = Z.walls_near(surf, geom, 0.5)
     expected = np.zeros((6, 5), np.uint8)
     expected[0:2, 3:5] = 1
     expected[2:5, 1:4] = 1
     np.testing.assert_array_equal(near, expected)
-    assert (K._walls_near(surf, geom, 1.0) == 1).all()  # a reach of a zone: check everywhere
+    assert (Z.walls_near(surf, geom, 1.0) == 1).all()  # a reach of a zone: check everywhere

@@ -92,15 +92,14 @@ def test_replace_validates_and_attrs_are_flat_floats_and_names():
     assert all(isinstance(v, float) for v in attrs.values())
 
 
-def test_from_attrs_round_trips_and_defaults_missing_fields():
+def test_from_attrs_round_trips_and_refuses_missing_fields():
     p = PAPER.replace(viscosity=0.05, bond_rule="cutoff")
     assert Parameters.from_attrs(p.to_attrs()) == p
-    attrs = p.to_attrs()
-    del attrs["bond_rule"]  # written before the field existed
-    assert Parameters.from_attrs(attrs) == PAPER.replace(viscosity=0.05)
-    del attrs["dt"]  # a field every file has
-    with pytest.raises(ValueError, match=r"Parameters\.dt\b"):
-        Parameters.from_attrs(attrs)
+    for name in ("bond_rule", "dt"):
+        attrs = p.to_attrs()
+        del attrs[name]
+        with pytest.raises(ValueError, match=rf"Parameters\.{name}\b"):
+            Parameters.from_attrs(attrs)
 
 
 def test_water_ref_reproduces_the_paper_clock():
@@ -112,7 +111,7 @@ def test_water_ref_reproduces_the_paper_clock():
     assert Parameters(w0=0.0).water_ref == math.inf
 
 
-# kinetic friction above the pull (issue 14): with these means every block that fails is held
+# kinetic friction above the pull: with these means every block that fails is held
 # in place by its kinetic friction; 160 of 160 blocks sat flagged moving, without a word
 HELD = {"mu_s": 0.8, "mu_slow": 0.5, "mu_d": 0.7, "mu_dlow": 0.65}
 

@@ -211,3 +211,102 @@ def bond_tables(bi, bj, rest, alive, n: int) -> Bonds:
         in_id=by_upper.astype(np.int32),
         rest_table=np.ascontiguousarray(rest_table),
     )
+
+
+#: ``Bonds.alive`` flags: broken (a contact of the neighbour list's, when in range), intact,
+#: and broken since the list was built (a contact of the bond pass's until the next build)
+BOND_BROKEN, BOND_INTACT, BOND_UNLISTED = 0, 1, 2
+
+
+class StepParams(NamedTuple):
+    """The step and the pair law: the scalars every kernel reads, each with its own type.
+
+    Saved in a state as the float64 ``fparams`` array (:func:`step_params_array`).
+    """
+
+    #: Time step (time).
+    dt: float
+    #: Lattice spacing, the rest length of contacts (length).
+    spacing: float
+    #: ``k`` and ``b`` of the 2-1 pair law (:func:`~landlab_mdslide.md.forces.pair_force`).
+    stiffness: float
+    exponent: float
+    #: Interaction range (length; inclusive, with ``CUTOFF_TOLERANCE``).
+    cutoff: float
+    #: Speed below which an unloaded moving block sticks (length per time).
+    v_threshold: float
+    #: Tension above which a bond breaks (force; ``inf``: geometric rule only).
+    break_force: float
+    #: Blocks closer than this stop the run (length).
+    min_distance: float
+    #: Verlet-list skin (length).
+    skin: float
+    #: Whether unbonded pairs attract within the cutoff (else repel only, closer than spacing).
+    contact_attraction: bool
+    #: Damping ratio of the normal dashpot of bonds and pressed contacts (0: none).
+    contact_damping: float
+    #: Index of ``Parameters.bond_rule`` in ``BOND_RULES`` (0 ``rest``, 1 ``cutoff``).
+    bond_rule: int
+
+
+def step_params_array(p: StepParams) -> np.ndarray:
+    """Return ``p`` as the float64 ``fparams`` array of a saved state (flags as 0.0 or 1.0)."""
+    return np.array([float(v) for v in p], dtype=np.float64)
+
+
+def step_params_from_array(values) -> StepParams:
+    """Return the :class:`StepParams` of a saved ``fparams`` array.
+
+    Examples
+    --------
+    >>> p = StepParams(0.01, 1.0, 4.0, 1.0, 1.5, 1e-3, np.inf, 0.1, 0.3, True, 0.0, 1)
+    >>> step_params_from_array(step_params_array(p)) == p
+    True
+    """
+    v = [float(a) for a in values]
+    return StepParams(*v[:9], v[9] != 0.0, v[10], int(v[11]))
+
+
+class Neighbours(NamedTuple):
+    """The Verlet list: block ``i``'s entries are ``j[ptr[i]:ptr[i + 1]]`` (int32 both)."""
+
+    ptr: np.ndarray
+    j: np.ndarray
+
+
+class XY(NamedTuple):
+    """Two per-block arrays: the components of a position, a velocity or a force."""
+
+    x: np.ndarray
+    y: np.ndarray
+
+
+class Scratch(NamedTuple):
+    """Work arrays of the step, allocated by the model, not in the step loop."""
+
+    #: The half-step velocities of the blocks (those the dashpots and viscous terms read).
+    vhx: np.ndarray
+    vhy: np.ndarray
+    #: Each bond's force on its lower block, this step (one per bond of the kernels' set).
+    fb_x: np.ndarray
+    fb_y: np.ndarray
+
+
+class System(NamedTuple):
+    """What a step reads and moves: the blocks, their bonds, the ground and the parameters."""
+
+    kin: Kinematics
+    #: float64, ``(N_BLOCK_PROPS, n)``: the per-block properties (rows in :mod:`._kernels`).
+    blocks: np.ndarray
+    bonds: Bonds
+    #: :class:`~landlab_mdslide.md.zones.Ground`.
+    ground: tuple
+    params: StepParams
+
+
+class Recording(NamedTuple):
+    """Where a run writes its records: one row every ``every`` steps since its start."""
+
+    every: int
+    #: ``(x, y, vx, vy, moving, scalars)``.
+    rows: tuple

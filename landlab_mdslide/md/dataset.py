@@ -24,65 +24,9 @@ def _units(units):
     }
 
 
-def build_dataset(model, records, steps, units=PAPER_UNITS):
-    """Turn the arrays filled by the kernel into a Dataset.
-
-    Variables: per record and block ``x, y, vx, vy, moving``; per block ``mass, water,
-    trigger_time, x0, y0``; per record ``kinetic_energy, potential_energy, n_moving,
-    n_started, n_stopped, n_broken, x_com, y_com, com_shift``. Every variable has ``units`` and
-    ``long_name``; the attributes hold every parameter, the seed, the package version and a
-    history line, so ``to_netcdf`` writes a complete record.
-
-    Examples
-    --------
-    :meth:`BlockModel.run` calls it:
-
-    >>> from landlab_mdslide.md import PAPER, BlockModel
-    >>> ds = BlockModel.lattice(3, 2, PAPER).run(10, record_every=5)
-    >>> dict(ds.sizes), ds.x.attrs["units"], ds.kinetic_energy.attrs["units"]
-    ({'time': 2, 'block': 6}, 'L', 'M L2 T-2')
-    """
-    u = _units(units)
-    p = model.params
-    time = np.asarray(steps, dtype=np.float64) * p.dt
-    scal = records["scalars"]
-    # the weights m* = m + w(step) of each record (water rates are constant within a run)
-    b = model._blocks
-    m_star = (
-        b[K.MASS]
-        + b[K.WATER_BASE]
-        + np.outer(np.asarray(steps) - model._ledger.clock[1], b[K.WATER_RATE])
-    )
-    com_shift = (
-        np.sum(m_star * (records["x"] - model._kin.x0), axis=1) / m_star.sum(axis=1)
-        if len(steps)
-        else np.empty(0)
-    )
-
-    def var(dims, data, unit, long_name, **extra):
-        return (dims, data, {"units": u[unit], "long_name": long_name, **extra})
-
-    tb = ("time", "block")
-    data_vars = {
-        "x": var(tb, records["x"], "length", "downslope position"),
-        "y": var(tb, records["y"], "length", "cross-slope position"),
-        "vx": var(tb, records["vx"], "speed", "downslope velocity"),
-        "vy": var(tb, records["vy"], "speed", "cross-slope velocity"),
-        "moving": (
-            tb,
-            records["moving"].astype(bool),
-            {"long_name": "block is moving", "units": "1"},
-        ),
-        "mass": var(("block",), model.mass, "mass", "dry mass m"),
-        "water": var(("block",), model.water, "mass", "absorbed water w at the end of the run"),
-        "trigger_time": var(
-            ("block",),
-            model.trigger_time,
-            "time",
-            "model time of the first motion (NaN: never moved)",
-        ),
-        "x0": var(("block",), model._kin.x0, "length", "initial downslope position"),
-        "y0": var(("block",), model._kin.y0, "length", "initial cross-slope position"),
+def _record_scalars(scal, var):
+    """Return the Dataset variables of the per-record scalars of the kernels' records."""
+    return {
         "kinetic_energy": var(
             ("time",), scal[:, K.KE], "energy", "total kinetic energy, sum of m* v^2 / 2"
         ),
@@ -112,6 +56,63 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
             ("time",), scal[:, K.X_COM], "length", "downslope centre of mass (weights m* = m + w)"
         ),
         "y_com": var(("time",), scal[:, K.Y_COM], "length", "cross-slope centre of mass"),
+    }
+
+
+def build_dataset(model, records, steps, units=PAPER_UNITS):
+    """Turn the arrays filled by the kernel into a Dataset.
+
+    Variables: per record and block ``x, y, vx, vy, moving``; per block ``mass, water,
+    trigger_time, x0, y0``; per record ``kinetic_energy, potential_energy, n_moving,
+    n_started, n_stopped, n_broken, x_com, y_com, com_shift``. Every variable has ``units`` and
+    ``long_name``; the attributes hold every parameter, the seed, the package version and a
+    history line, so ``to_netcdf`` writes a complete record.
+
+    Examples
+    --------
+    :meth:`BlockModel.run` calls it:
+
+    >>> from landlab_mdslide.md import PAPER, BlockModel
+    >>> ds = BlockModel.lattice(3, 2, PAPER).run(10, record_every=5)
+    >>> dict(ds.sizes), ds.x.attrs["units"], ds.kinetic_energy.attrs["units"]
+    ({'time': 2, 'block': 6}, 'L', 'M L2 T-2')
+    """
+    u = _units(units)
+    p = model.params
+    time = np.asarray(steps, dtype=np.float64) * p.dt
+    # the weights m* = m + w(step) of each record (water rates are constant within a run)
+    m_star = model.wet_mass_at(steps)
+    com_shift = (
+        np.sum(m_star * (records["x"] - model.x0), axis=1) / m_star.sum(axis=1)
+        if len(steps)
+        else np.empty(0)
+    )
+
+    def var(dims, data, unit, long_name, **extra):
+        return (dims, data, {"units": u[unit], "long_name": long_name, **extra})
+
+    tb = ("time", "block")
+    data_vars = {
+        "x": var(tb, records["x"], "length", "downslope position"),
+        "y": var(tb, records["y"], "length", "cross-slope position"),
+        "vx": var(tb, records["vx"], "speed", "downslope velocity"),
+        "vy": var(tb, records["vy"], "speed", "cross-slope velocity"),
+        "moving": (
+            tb,
+            records["moving"].astype(bool),
+            {"long_name": "block is moving", "units": "1"},
+        ),
+        "mass": var(("block",), model.mass, "mass", "dry mass m"),
+        "water": var(("block",), model.water, "mass", "absorbed water w at the end of the run"),
+        "trigger_time": var(
+            ("block",),
+            model.trigger_time,
+            "time",
+            "model time of the first motion (NaN: never moved)",
+        ),
+        "x0": var(("block",), model.x0, "length", "initial downslope position"),
+        "y0": var(("block",), model.y0, "length", "initial cross-slope position"),
+        **_record_scalars(records["scalars"], var),
         "com_shift": var(
             ("time",),
             com_shift,
@@ -129,9 +130,14 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
         ),
         "block": ("block", np.arange(model.n_blocks), {"long_name": "block index"}),
     }
+    return xr.Dataset(data_vars, coords=coords, attrs=_attrs(model, steps, units))
+
+
+def _attrs(model, steps, units):
+    """Return the attributes of a run's Dataset: parameters, seed, version, history."""
     span = f"steps {steps[0]}..{steps[-1]}" if len(steps) else "no records"
-    attrs = {
-        **p.to_attrs(),
+    return {
+        **model.params.to_attrs(),
         "seed": model.seed,
         "quiescent_skip": int(model.quiescent_skip),
         "n_bonds": model.n_bonds,
@@ -140,4 +146,3 @@ def build_dataset(model, records, steps, units=PAPER_UNITS):
         # no wall-clock time: the same seed and calls must give an identical Dataset
         "history": f"landlab_mdslide {__version__} BlockModel.run: {span}",
     }
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)

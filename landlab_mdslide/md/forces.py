@@ -1,7 +1,16 @@
-"""Force laws of the block model: the 2-1 pair law and the wet-friction decay.
+"""Laws of the block model, each defined once: pair law, dashpot, wet friction, Voellmy, bounds.
 
-Each law is a compiled scalar function of plain numbers, usable from Python (for tests and
-plots) and inlined into the kernels of :mod:`landlab_mdslide.md._kernels`.
+Each law is a compiled scalar function of plain numbers, usable from Python (for tests, plots
+and the grid side) and inlined into the kernels of :mod:`landlab_mdslide.md._kernels`, which
+write none of them out again:
+
+* the 2-1 pair law, :func:`pair_force_per_length` (and :func:`pair_force`,
+  :func:`pair_energy`), with the normal dashpot :func:`dashpot_per_length`;
+* wet friction, :func:`wet_friction` (:func:`wetting_decay`, :func:`friction_at`), and its
+  floor :func:`friction_floor`;
+* Voellmy's turbulent drag, :func:`voellmy_turbulence` and :func:`voellmy_deceleration`;
+* the stability bound of velocity Verlet, :func:`stable_dt_bound`;
+* the quiescent skip's bounds, :func:`margin_rate_bound` and :func:`quiet_steps_bound`.
 """
 
 from __future__ import annotations
@@ -63,6 +72,27 @@ def pair_force(r, rest, stiffness, exponent):
     else:
         s = (rest / r) ** exponent
     return stiffness * (s * s - s)
+
+
+@njit(cache=True, error_model="numpy")
+def dashpot_per_length(v_n, r, stiffness, spacing, m_eff, zeta):
+    """Return the normal dashpot of a bond or pressed contact, per unit of the offset.
+
+    The offset is ``(dx, dy)``: ``f = -2 zeta sqrt(k_ij / R  m_eff) v_n`` along the pair,
+    with ``k_ij / R`` the pair's linear stiffness at rest (``stiffness`` is ``k_ij``, already
+    scaled), ``m_eff = m_i m_j / (m_i + m_j)`` and ``v_n`` the normal relative velocity: the
+    damping of a soft-sphere DEM contact, ratio ``zeta`` (0 in paper mode). Opposite for the
+    two blocks, so it conserves momentum while it dissipates energy.
+
+    Examples
+    --------
+    >>> dashpot_per_length(0.0, 1.0, 4.0, 1.0, 0.5, 0.3)  # no approach, no force
+    -0.0
+    >>> dashpot_per_length(-1.0, 1.0, 4.0, 1.0, 0.5, 0.5) > 0.0  # approaching: repulsive
+    True
+    """
+    c = 2.0 * zeta * math.sqrt(stiffness / spacing * m_eff)
+    return -c * v_n / r
 
 
 @njit(cache=True, error_model="numpy")
@@ -168,3 +198,68 @@ def margin_rate_bound(water_rate, mass, water_ref, mu_dry, mu_wet, g_t, g_n):
     return (
         water_rate * (g_t + g_n * (mu_dry + spread * (mass / water_ref + _INV_E))) * (1.0 + 1e-9)
     )
+
+
+@njit(cache=True, error_model="numpy")
+def quiet_steps_bound(margin, rate):
+    """Return the steps a static block's margin needs at least to climb from ``margin`` to 0.
+
+    ``margin = |F_a| - (F_s + c')`` (< 0 while the block holds) rises by at most ``rate`` per
+    step (:func:`margin_rate_bound`), so no trigger comes before ``-margin / rate`` steps:
+    the quiescent skip jumps that far.
+
+    Examples
+    --------
+    >>> quiet_steps_bound(-3.0, 1.5), quiet_steps_bound(0.5, 1.5)
+    (2.0, 0.0)
+    """
+    return max(-margin, 0.0) / rate
+
+
+@njit(cache=True, error_model="numpy")
+def voellmy_turbulence(g_over_xi, depth):
+    """Voellmy's turbulence coefficient ``g / (xi h)`` of a block of soil depth ``h`` (1/length).
+
+    ``g_over_xi`` is ``g / xi`` (-); a block thinned to a share ``keep`` of its soil gets
+    ``voellmy_turbulence(turbulence, keep)``. See :func:`voellmy_deceleration`.
+
+    Examples
+    --------
+    >>> voellmy_turbulence(0.02, 2.0)  # g / xi = 0.02 on 2 m of soil
+    0.01
+    """
+    return g_over_xi / depth
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def voellmy_deceleration(turbulence, vx, vy):
+    """Voellmy's turbulent drag, ``g |v|^2 / (xi h)``, from ``turbulence = g / (xi h)``.
+
+    A deceleration against the velocity ``(vx, vy)``, beside Coulomb friction (0 when
+    ``turbulence`` is 0, the paper's Coulomb law).
+
+    Examples
+    --------
+    >>> voellmy_deceleration(0.5, 3.0, 4.0)
+    12.5
+    """
+    return turbulence * (vx * vx + vy * vy)
+
+
+@njit(cache=True, error_model="numpy")
+def stable_dt_bound(k_over_m_max):
+    """Largest velocity-Verlet step of bonded blocks: ``2 / omega_max``, ``inf`` with no bond.
+
+    ``omega_max^2 <= 2 max_i sum_j k_ij / m_i`` bounds the fastest vibration of the bonded
+    blocks (``k_ij`` a bond's linear stiffness at rest, ``m_i`` a block's mass): pass
+    ``k_over_m_max = max_i sum_j k_ij / m_i``. The bound holds for any masses and geometry
+    (the Rayleigh quotient's, with ``(|u_i| + |u_j|)^2 <= 2 (u_i^2 + u_j^2)``); a step above
+    it lets a bond's vibration grow.
+
+    Examples
+    --------
+    >>> stable_dt_bound(2.0), stable_dt_bound(0.0)  # omega_max = 2: a step of at most 1
+    (1.0, inf)
+    """
+    omega2 = 2.0 * k_over_m_max
+    return math.inf if omega2 == 0.0 else 2.0 / math.sqrt(omega2)

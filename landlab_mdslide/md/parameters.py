@@ -19,9 +19,6 @@ BOND_RULES = ("rest", "cutoff")
 #: Fields that hold one of a set of names instead of a real number.
 _CHOICES = {"bond_rule": BOND_RULES}
 
-#: Fields added after files were first written: :meth:`Parameters.from_attrs` defaults them.
-_ADDED_LATER = ("bond_rule",)
-
 
 @dataclass(frozen=True, kw_only=True)
 class BlockParameters:
@@ -92,8 +89,7 @@ class BlockParameters:
     def from_attrs(cls, attrs):
         """Rebuild from :meth:`to_attrs` (e.g. read back from netCDF attributes).
 
-        ``bond_rule``, missing from files written before it existed, takes its default; any
-        other missing field raises ``ValueError``.
+        A missing field raises ``ValueError``.
 
         Examples
         --------
@@ -104,8 +100,6 @@ class BlockParameters:
         values = {}
         for f in fields(cls):
             if f.name not in attrs:
-                if f.name in _ADDED_LATER:
-                    continue
                 raise ValueError(f"{cls.__name__}.{f.name} is missing from the attributes")
             value = attrs[f.name]
             values[f.name] = str(value) if f.name in _CHOICES else float(value)

@@ -17,12 +17,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .parameters import Parameters
+from .zones import LAYERS, ZoneMap, zones_of
+
+__all__ = ["LAYERS", "MAX_SURFACE_BYTES", "Surface"]
 
 #: The largest rough plane :meth:`Surface.rough_plane` makes (bytes).
 MAX_SURFACE_BYTES = 4 * 2**30
-
-#: Order of the layers in :attr:`Surface.layers`.
-LAYERS = ("mu_s", "mu_slow", "mu_d", "mu_dlow", "cohesion", "g_x", "g_y", "g_normal", "wall")
 
 
 @dataclass(frozen=True)
@@ -113,22 +113,19 @@ class Surface:
     zones: np.ndarray = field(init=False, repr=False, compare=False)
 
     @property
-    def geometry(self) -> np.ndarray:
-        """The zone lookup as float64, the form the kernels take (see ``_kernels``)."""
+    def geometry(self) -> ZoneMap:
+        """The zone lookup, the form the kernels take (:class:`~.zones.ZoneMap`)."""
         if self.affine_map is None:
-            geom = [0.0, self.x0, self.cell, 0.0, self.y0, 0.0, 0.0, 0.0, 0.0]
-        else:
-            a0, ax, ay, b0, bx, by, off_x, off_y = self.affine_map
-            geom = [1.0, a0, ax, ay, b0, bx, by, off_x, off_y]
-        return np.array([*geom, float(self.bounded)], dtype=np.float64)
+            x0, y0, cell = float(self.x0), float(self.y0), float(self.cell)
+            return ZoneMap(False, x0, cell, 0.0, y0, 0.0, 0.0, 0, 0, self.bounded)
+        a0, ax, ay, b0, bx, by, off_x, off_y = self.affine_map
+        return ZoneMap(True, a0, ax, ay, b0, bx, by, int(off_x), int(off_y), self.bounded)
 
     def zone_of(self, x, y):
         """Zone indices ``(ix, iy)`` of points, clamped: the very lookup of the kernels."""
-        from ._kernels import zones_of
-
         x = np.ascontiguousarray(x, dtype=np.float64)
         y = np.ascontiguousarray(y, dtype=np.float64)
-        return zones_of(x, y, self.geometry, self.layers.shape[1], self.layers.shape[2])
+        return zones_of(x, y, self.geometry, self.zones.shape[:2])
 
     def layer(self, name: str) -> np.ndarray:
         """One layer by name (a view), shape ``(nx, ny)``."""

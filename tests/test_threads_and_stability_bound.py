@@ -1,10 +1,10 @@
-"""The kernels' second round: threads, the stability bound, the passes' bookkeeping."""
+"""Thread counts give the same bits; the step's stability bound bounds the fastest vibration."""
 
 import numpy as np
 import pytest
 
 from landlab_mdslide.md import PAPER, BlockModel
-from landlab_mdslide.md import model as md_model
+from landlab_mdslide.md import running as md_running
 from landlab_mdslide.md.parameters import SLIDING
 
 
@@ -17,7 +17,7 @@ def _run(threads, params=SLIDING, n_steps=300, **kwargs):
 @pytest.mark.parametrize("params", [SLIDING, PAPER], ids=["sliding", "paper"])
 def test_any_thread_count_gives_the_same_bits(monkeypatch, params):
     serial, ds_serial = _run(1, params)  # 600 blocks: the serial build
-    monkeypatch.setattr(md_model, "PARALLEL_MIN_BLOCKS", 10)  # the parallel build from here
+    monkeypatch.setattr(md_running, "PARALLEL_MIN_BLOCKS", 10)  # the parallel build from here
     for threads in (1, 2):
         model, ds = _run(threads, params)
         for name in ("x", "y", "vx", "vy"):
