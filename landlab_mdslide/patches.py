@@ -484,15 +484,11 @@ def soak(patch, water_m):
     >>> patch.model.water.tolist()  # 0.1 m of water on 100 m2, kg
     [10000.0, 10000.0]
     """
-    from .md import _kernels as K
-
     model = patch.model
     still = ~model.moving & ~np.isfinite(model.trigger_time)
     model.set_water_rate(0.0)
-    base = model._blocks[K.WATER_BASE]
-    base[still] = (
-        cp.WATER_DENSITY * np.asarray(water_m)[patch.origin[still]] * patch.area_m2[still]
-    )
+    water = cp.WATER_DENSITY * np.asarray(water_m)[patch.origin[still]] * patch.area_m2[still]
+    model.set_water(water, which=still)
 
 
 def merge(host, guest, terrain):
@@ -528,26 +524,17 @@ def merge(host, guest, terrain):
     r_new = np.hypot(x[bi] - x[bj], y[bi] - y[bj])
     rest = rest * r_new / r_old
     trig = np.maximum(guest.start_s + g.trigger_time - host.start_s, 0.0)
-    blocks = g._blocks
-    from .md import _kernels as K
-
     host.model.add_blocks(
         x,
         y,
-        blocks[K.MASS],
         vx=vx,
         vy=vy,
         moving=g.moving,
         trigger_time=trig,
         water=g.water,
         water_rate=0.0,
-        water_ref=blocks[K.WATER_REF],
-        area=blocks[K.AREA],
-        drag=blocks[K.DRAG],
-        stiffness_scale=blocks[K.STIFFNESS_SCALE],
-        turbulence=blocks[K.TURBULENCE],
-        dynamic_friction=(blocks[K.MU_DYN_DRY], blocks[K.MU_DYN_WET]),
         bonds=(bi, bj, rest),
+        **g.block_properties(),
     )
     for name in ("origin", "volume_m3", "area_m2", "x0_map", "y0_map", "displacement_before"):
         setattr(host, name, np.concatenate([getattr(host, name), getattr(guest, name)]))
