@@ -355,6 +355,7 @@ def state_bytes_per_block(nx=200, ny=50):
     """Bytes per block of every array the model holds between steps (its surface apart)."""
     model = BlockModel.lattice(nx, ny, PAPER, seed=0)
     arrays = {id(a): a for v in vars(model).values() for a in _arrays(v)}
+    arrays.pop(id(model.surface.zones), None)  # the surface, counted apart
     per_block = sum(a.nbytes for a in arrays.values()) / model.n_blocks
     surface = model.surface.zones.nbytes / model.n_blocks
     return {

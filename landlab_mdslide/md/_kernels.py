@@ -86,6 +86,7 @@ from .zones import (
     OUTLET_ZONE,
     WALL,
     WALL_ZONE,
+    ZoneMap,
     is_wall,
     near_edge,
     zone,
@@ -161,10 +162,20 @@ class Now(NamedTuple):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _zone_of(i, x, y, ground):
-    """Zone indices of block ``i`` on the ground (clamped: see :func:`.zones.zone`)."""
-    zones = ground.zones
-    return zone(x[i], y[i], ground, zones.shape[0], zones.shape[1])
+def _zone_of(i, x, y, zmap, shape):
+    """Zone indices of block ``i`` on ``shape = (nx, ny)`` zones (clamped: :func:`.zones.zone`)."""
+    return zone(x[i], y[i], zmap, shape[0], shape[1])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _zmap(ground):
+    """Return the :class:`~.zones.ZoneMap` of ``ground``: its values only, no arrays.
+
+    The per-block helpers take it, not the ground, which holds arrays: a group of arrays
+    handed to a helper in a loop costs a reference count update per array and call.
+    """
+    g = ground
+    return ZoneMap(g.affine, g.a0, g.ax, g.ay, g.b0, g.bx, g.by, g.off_x, g.off_y, g.bounded)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -275,7 +286,7 @@ def _kick(vx, vy, ax, ay, a_friction, h, v_threshold):
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def _drift_by_walls(start, v, dt, ground):
+def _drift_by_walls(start, v, dt, surf, zmap, max_move):
     """Drift ``x += dt v'`` from ``start = (x0, y0)`` that never ends in, or crosses, a wall.
 
     The move is cut into sub-moves of at most ``max_move`` (half a zone), each checked: where
@@ -285,7 +296,6 @@ def _drift_by_walls(start, v, dt, ground):
     """
     x0, y0 = start
     vx, vy = v
-    surf, zmap, max_move = ground.zones, ground, ground.max_move  # zmap: the map's fields
     sx, sy = dt * vx, dt * vy
     length = _norm(sx, sy)
     n_sub = 1
@@ -558,11 +568,13 @@ def block_loads(clock, kin, blocks, ground, out):
     """Per block, ``|F_a|`` and the static threshold ``F_s + c'`` now, into ``out`` (2 arrays)."""
     x, y, vx, vy, fx, fy = kin.x, kin.y, kin.vx, kin.vy, kin.fx, kin.fy
     out_force, out_threshold = out
+    surf, zmap = ground.zones, _zmap(ground)
+    shape = (surf.shape[0], surf.shape[1])
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
         _, fa_x, fa_y, threshold, _ = _block_terms(
-            i, (w, _decay(i, w, blocks)), _zone_of(i, x, y, ground), (vx[i], vy[i]),
-            (fx[i], fy[i]), blocks, ground.zones,
+            i, (w, _decay(i, w, blocks)), _zone_of(i, x, y, zmap, shape), (vx[i], vy[i]),
+            (fx[i], fy[i]), blocks, surf,
         )  # fmt: skip
         out_force[i] = _norm(fa_x, fa_y)
         out_threshold[i] = threshold
@@ -607,16 +619,16 @@ def _write_record(step, energy, kin, blocks, clock, counters, recording):
 # ------------------------------------------------------------------ the quiescent skip
 
 
-@njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def _trigger_search_terms(i, kin, blocks, ground):
+@njit(cache=True, inline="always", error_model="numpy")
+def _trigger_search_terms(i, zone_i, p, blocks, surf):
     """Return the per-block constants of the skip's search.
 
     They are the margin's rate bound per step
     (:func:`~landlab_mdslide.md.forces.margin_rate_bound`), |g_t|, g_n, the friction floor,
-    |P| and c' (see :func:`next_trigger_step`).
+    |P| and c' (see :func:`next_trigger_step`), of block ``i`` in zone ``zone_i`` with the
+    pair force ``p = (fx, fy)``.
     """
-    surf = ground.zones
-    ix, iy = _zone_of(i, kin.x, kin.y, ground)
+    ix, iy = zone_i
     g_t = _norm(surf[ix, iy, G_X], surf[ix, iy, G_Y])
     g_n = surf[ix, iy, G_NORMAL]
     mu_dry, mu_wet = surf[ix, iy, MU_S], surf[ix, iy, MU_SLOW]
@@ -624,18 +636,15 @@ def _trigger_search_terms(i, kin, blocks, ground):
         blocks[WATER_RATE, i], blocks[MASS, i], blocks[WATER_REF, i], mu_dry, mu_wet, g_t, g_n
     )
     mu_floor = friction_floor(mu_dry, mu_wet)
-    p_mag = _norm(kin.fx[i], kin.fy[i])
+    p_mag = _norm(p[0], p[1])
     return rate, g_t, g_n, mu_floor, p_mag, surf[ix, iy, COHESION] * blocks[AREA, i]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _static_terms(i, k, clock, kin, blocks, ground):
+def _static_terms(i, k, clock, zone_i, p, blocks, surf):
     """:func:`_block_terms` of static block ``i`` with the water of step ``k``."""
     w = _water(i, k, clock, blocks)
-    return _block_terms(
-        i, (w, _decay(i, w, blocks)), _zone_of(i, kin.x, kin.y, ground), (0.0, 0.0),
-        (kin.fx[i], kin.fy[i]), blocks, ground.zones,
-    )  # fmt: skip
+    return _block_terms(i, (w, _decay(i, w, blocks)), zone_i, (0.0, 0.0), p, blocks, surf)
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
@@ -653,11 +662,17 @@ def next_trigger_step(steps, clock, kin, blocks, ground):
     triggers.
     """
     step, step_end = steps
-    n = kin.x.size
+    x, y, fx, fy = kin.x, kin.y, kin.fx, kin.fy
+    surf, zmap = ground.zones, _zmap(ground)
+    shape = (surf.shape[0], surf.shape[1])
+    n = x.size
     first = np.empty(n, dtype=np.int64)
     for i in range(n):  # a lower bound on each block's trigger step
-        rate = _trigger_search_terms(i, kin, blocks, ground)[0]
-        m_star, fa_x, fa_y, threshold, _ = _static_terms(i, step + 1, clock, kin, blocks, ground)
+        zone_i, p = _zone_of(i, x, y, zmap, shape), (fx[i], fy[i])
+        rate = _trigger_search_terms(i, zone_i, p, blocks, surf)[0]
+        m_star, fa_x, fa_y, threshold, _ = _static_terms(
+            i, step + 1, clock, zone_i, p, blocks, surf
+        )
         if _loaded(fa_x, fa_y, threshold):
             first[i] = step + 1
         elif rate == 0.0:
@@ -669,10 +684,13 @@ def next_trigger_step(steps, clock, kin, blocks, ground):
     for i in np.argsort(first, kind="mergesort"):
         if first[i] >= best:
             break
-        rate, g_t, g_n, mu_floor, p_mag, cohesion = _trigger_search_terms(i, kin, blocks, ground)
+        zone_i, p = _zone_of(i, x, y, zmap, shape), (fx[i], fy[i])
+        rate, g_t, g_n, mu_floor, p_mag, cohesion = _trigger_search_terms(
+            i, zone_i, p, blocks, surf
+        )
         k = first[i]
         while k < best:
-            m_star, fa_x, fa_y, threshold, _ = _static_terms(i, k, clock, kin, blocks, ground)
+            m_star, fa_x, fa_y, threshold, _ = _static_terms(i, k, clock, zone_i, p, blocks, surf)
             if _loaded(fa_x, fa_y, threshold):
                 best = k
                 break
@@ -721,10 +739,12 @@ def _edge_pass(kin, ground):
     """Lowest moving block in or beyond a bounded surface's outermost ring (``n``: none)."""
     moving, x, y = kin.moving_flags, kin.x, kin.y
     nsx, nsy = ground.zones.shape[0], ground.zones.shape[1]
+    g = ground  # the map, built by its class: a group that crosses into the parallel loop
+    zmap = ZoneMap(g.affine, g.a0, g.ax, g.ay, g.b0, g.bx, g.by, g.off_x, g.off_y, g.bounded)
     n = x.size
     first = n
     for i in prange(n):
-        if moving[i] and near_edge(x[i], y[i], ground, nsx, nsy):
+        if moving[i] and near_edge(x[i], y[i], zmap, nsx, nsy):
             first = min(first, i)
     return first
 
@@ -742,7 +762,7 @@ def _kick_drift_chunk(span, kin, ground, params, scratch):
     ax, ay, afr = kin.ax, kin.ay, kin.afr
     vhx, vhy = scratch.vhx, scratch.vhy
     surf, walls, near, max_move = ground.zones, ground.walls, ground.near, ground.max_move
-    zmap = ground  # the zone map's fields
+    zmap = _zmap(ground)
     n = x.size
     dt = params.dt
     h = 0.5 * dt
@@ -761,7 +781,7 @@ def _kick_drift_chunk(span, kin, ground, params, scratch):
             if walls and (
                 near[zone(x0, y0, zmap, nsx, nsy)] != 0 or _norm(dt * ux, dt * uy) > max_move
             ):
-                nx_, ny_, ux, uy = _drift_by_walls((x0, y0), (ux, uy), dt, ground)
+                nx_, ny_, ux, uy = _drift_by_walls((x0, y0), (ux, uy), dt, surf, zmap, max_move)
             else:
                 nx_ = x0 + dt * ux
                 ny_ = y0 + dt * uy
@@ -833,7 +853,7 @@ def _forces_and_update_chunk(span, now, system, nbrs, scratch):
     fx, fy, moving, trigger_step = kin.fx, kin.fy, kin.moving_flags, kin.trigger_step
     vhx, vhy = scratch.vhx, scratch.vhy
     surf, walls, near = ground.zones, ground.walls, ground.near
-    zmap = ground  # the zone map's fields
+    zmap, shape = _zmap(ground), (surf.shape[0], surf.shape[1])
     n = x.size
     h = 0.5 * params.dt
     v_d = params.v_threshold
@@ -850,7 +870,7 @@ def _forces_and_update_chunk(span, now, system, nbrs, scratch):
         # written out: numba's inlining of a helper here compiles to a loop several times
         # slower (measured), as it does for the pair loops above
         w = _water(i, step, clock, blocks)
-        zone_i = _zone_of(i, x, y, ground)
+        zone_i = _zone_of(i, x, y, zmap, shape)
         if not moving[i] and _surely_stable(i, w, zone_i, fx, fy, blocks, surf):
             continue  # stays static; its a and a_fric are set when it triggers
         if walls and surf[zone_i[0], zone_i[1], WALL] == OUTLET_ZONE:
@@ -1080,6 +1100,8 @@ def prime(system, ledger, info):
     x, y, vx, vy, ax, ay, afr = kin.x, kin.y, kin.vx, kin.vy, kin.ax, kin.ay, kin.afr
     fx, fy, clock = kin.fx, kin.fy, ledger.clock
     nbrs = Neighbours(ledger.nbr_ptr, ledger.nbr_j)
+    surf, zmap = ground.zones, _zmap(ground)
+    shape = (surf.shape[0], surf.shape[1])
     broken = pair_forces(kin, blocks, system.bonds, nbrs, system.params, info)
     if broken < 0:
         info[0], info[1] = TOO_CLOSE, clock[0]
@@ -1090,8 +1112,8 @@ def prime(system, ledger, info):
     for i in range(x.size):
         w = _water(i, clock[0], clock, blocks)
         m_star, fa_x, fa_y, _, a_fric = _block_terms(
-            i, (w, _decay(i, w, blocks)), _zone_of(i, x, y, ground), (vx[i], vy[i]),
-            (fx[i], fy[i]), blocks, ground.zones,
+            i, (w, _decay(i, w, blocks)), _zone_of(i, x, y, zmap, shape), (vx[i], vy[i]),
+            (fx[i], fy[i]), blocks, surf,
         )  # fmt: skip
         ax[i] = fa_x / m_star
         ay[i] = fa_y / m_star
