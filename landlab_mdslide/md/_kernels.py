@@ -58,7 +58,6 @@ from .arrays import (
     XY,
     Neighbours,
     Scratch,
-    System,
 )
 from .forces import (
     dashpot_per_length,
@@ -147,6 +146,9 @@ N_SCALARS = 8
 #: blocks (the per-block helpers are inlined there, where numba's parfor pass cannot take
 #: them), so a call's cost is spread over many blocks.
 CHUNK = 512
+#: The serial build's task: all blocks in one call (a task's order is the blocks' order, and
+#: its counts and bounds are exact, so the bits are those of any chunking).
+SERIAL_CHUNK = 2**62
 
 
 class Now(NamedTuple):
@@ -155,6 +157,16 @@ class Now(NamedTuple):
     step: int
     recompute: bool
     #: int64 ``[step, water_step_base, run_start]`` (:class:`~.arrays.Ledger`).
+    clock: np.ndarray
+
+
+class Chunk(NamedTuple):
+    """Blocks ``lo:hi`` of a pass, with :class:`Now`'s fields (one flat group)."""
+
+    lo: int
+    hi: int
+    step: int
+    recompute: bool
     clock: np.ndarray
 
 
@@ -835,20 +847,20 @@ def _kick_drift(kin, ground, params, scratch):
 
 
 @njit(cache=True, error_model="numpy", pipeline_class=NoAliasCompiler)
-def _forces_and_update_chunk(span, now, system, nbrs, scratch):
-    """Pair forces (when anything moved) and stick/slip of blocks ``span`` at ``now``.
+def _forces_and_update_chunk(chunk, kin, blocks, bonds, ground, params, nbrs, scratch):
+    """Pair forces (when anything moved) and stick/slip of the blocks of ``chunk``.
 
-    ``now`` is the :class:`Now` of the step: the step, whether the pair forces are computed
-    (else they are those of the last step), and the clock. Per block, the active force with the
+    ``chunk`` is a :class:`Chunk`: the blocks, the step, whether the pair forces are computed
+    (else they are those of the last step), and the clock; the groups are a
+    :class:`~.arrays.System`'s. Per block, the active force with the
     half-step velocity in the viscous term and the water of ``step``; a static block whose
     ``|F_a|`` reaches ``F_s + c'`` starts to move (paper eq. "condition"), a moving one gets
     the second half kick and sticks again when ``|v| < v_d`` while ``|F_a| < F_s + c'``.
     Returns ``(started, stopped, close, bad)``: counts, and the lowest block closer than
     ``min_distance`` to another, and the lowest with a non-finite velocity (``n``: none).
     """
-    lo, hi = span
-    step, recompute, clock = now
-    kin, blocks, bonds, ground, params = system
+    lo, hi, step, recompute, clock = chunk
+    span = (lo, hi)
     x, y, vx, vy, ax, ay, afr = kin.x, kin.y, kin.vx, kin.vy, kin.ax, kin.ay, kin.afr
     fx, fy, moving, trigger_step = kin.fx, kin.fy, kin.moving_flags, kin.trigger_step
     vhx, vhy = scratch.vhx, scratch.vhy
@@ -944,9 +956,8 @@ def _forces_and_update(now, kin, blocks, bonds, ground, params, nbrs, scratch):
     close = n
     bad = n
     for c in prange((n + CHUNK - 1) // CHUNK):
-        span = (c * CHUNK, min(n, (c + 1) * CHUNK))
-        system = System(kin, blocks, bonds, ground, params)
-        counts = _forces_and_update_chunk(span, now, system, nbrs, scratch)
+        chunk = Chunk(c * CHUNK, min(n, (c + 1) * CHUNK), now.step, recompute, now.clock)
+        counts = _forces_and_update_chunk(chunk, kin, blocks, bonds, ground, params, nbrs, scratch)
         started += counts[0]
         stopped += counts[1]
         close = min(close, counts[2])
@@ -1159,6 +1170,7 @@ def _build(suffix, parallel):
     namespace = {**vars(_neighbours), **globals()}
     if not parallel:
         namespace["prange"] = range
+        namespace["CHUNK"] = SERIAL_CHUNK
     for py_func in _PASSES:
         namespace[py_func.__name__] = _compile(py_func, namespace, suffix, parallel)
     for py_func in (_neighbours._build_neighbours, _drift_step):
