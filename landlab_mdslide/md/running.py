@@ -149,7 +149,7 @@ class Running:
     def _run_chunks(self, kernel, recording, end, chunk, bar):
         self._drop_listed_broken_bonds()
         system, scratch = self._system(), self._scratch()
-        self._check_disjoint(scratch)
+        self._check_disjoint()
         while self.step < end:
             target = min(end, self.step + chunk)
             before = self.step
@@ -170,17 +170,17 @@ class Running:
             raise_on(status, self._info, self.params)
             bar.update(self.step - before)
 
-    def _check_disjoint(self, scratch):
+    def _check_disjoint(self):
         """Refuse to run on arrays that share memory: the kernels are compiled ``noalias``.
 
         Every array is a copy of its own, so only arrays swapped in from outside can break
         this (``model.x = model.y``). The arrays last found disjoint are kept, so a run on the
         same arrays (a burst after a burst) skips the check: an array's memory never moves.
-        The records of a run are fresh allocations, which overlap nothing.
+        The records of a run, the step's scratch and the ground's wall map are allocations of
+        the model's own, which overlap nothing.
         """
-        ground = self._ground()
         arrays = (*self._kin, *self._bonds, *self._ledger, self._blocks, self._info)
-        arrays += (ground.zones, ground.near, *scratch)
+        arrays += (self.surface.zones,)
         checked = getattr(self, "_disjoint_arrays", ())
         if len(checked) == len(arrays) and all(map(operator.is_, arrays, checked)):
             return
