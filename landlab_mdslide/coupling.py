@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import constants, ndimage
 
+from .md import forces
 from .md.forces import wet_friction
 from .md.surface import Surface
 
@@ -113,8 +114,8 @@ def voellmy_turbulence(xi_m_per_s2, depth_m):
     """Return Voellmy's turbulent drag coefficient ``g / (xi h)`` (1/m) of soil ``depth_m``.
 
     The drag on a block of mass ``m`` at speed ``v`` is ``m v^2`` times it (the ``m g v^2 /
-    (xi h)`` of the Voellmy law; ``xi = inf``: Coulomb, no drag). The depth is floored at
-    1e-12 m.
+    (xi h)`` of the Voellmy law, :func:`.md.forces.voellmy_turbulence`; ``xi = inf``: Coulomb,
+    no drag). The depth is floored at 1e-12 m.
 
     Examples
     --------
@@ -123,7 +124,7 @@ def voellmy_turbulence(xi_m_per_s2, depth_m):
     >>> float(voellmy_turbulence(float("inf"), 1.0))
     0.0
     """
-    return G / xi_m_per_s2 / np.maximum(depth_m, 1e-12)
+    return forces.voellmy_turbulence(G / xi_m_per_s2, np.maximum(depth_m, 1e-12))
 
 
 @dataclass(frozen=True)

@@ -466,6 +466,7 @@ def soak(patch, water_m):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> t, soil, rules = demo_inputs((6, 8))
     >>> patch = new_patch(t, soil, rules, np.array([18, 19]), 0.0, np.full(48, -0.577),
     ...                   np.zeros(48), np.zeros(48))
@@ -491,6 +492,7 @@ def merge(host, guest, terrain):
     Examples
     --------
     >>> import numpy as np
+    >>> from landlab_mdslide.synthetic import demo_inputs
     >>> t, soil, rules = demo_inputs((6, 12))
     >>> a = new_patch(t, soil, rules, np.array([26]), 0.0, np.full(72, -0.577),
     ...               np.zeros(72), np.zeros(72))

@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from ..md.forces import stable_dt_bound
+
 
 def flat_lattice_bond_sum(dx, dy, blocks_per_cell):
     """Return ``sum_j R / R_ij`` over the bonds of an interior block seeded on flat ground.
@@ -39,10 +41,10 @@ def flat_lattice_bond_sum(dx, dy, blocks_per_cell):
 def md_dt_limit(dx, dy, options, lightest_density):
     """Return the largest block-model step the bonds of a patch on flat ground allow (s).
 
-    The bound ``2 / sqrt(2 max_i sum_j k_ij / m_i)`` with the blocks :mod:`.patches` seeds:
-    bond stiffness ``k_ij = E R s_ij / R_ij`` (stiffness ``E R``, exponent 1, ``s_ij`` the
-    thinner soil thickness ``h cos(alpha)``) and mass ``m_i = rho_i h_i A``, ``A = dx dy /
-    n^2``. The depth cancels: ``sum_j k_ij / m_i <= E cos(alpha) / (rho_i A) sum_j R /
+    The bound ``2 / sqrt(2 max_i sum_j k_ij / m_i)`` (:func:`.md.forces.stable_dt_bound`)
+    with the blocks :mod:`.patches` seeds: bond stiffness ``k_ij = E R s_ij / R_ij``
+    (stiffness ``E R``, exponent 1, ``s_ij`` the thinner soil thickness ``h cos(alpha)``) and
+    mass ``m_i = rho_i h_i A``, ``A = dx dy / n^2``. The depth cancels: ``sum_j k_ij / m_i <= E cos(alpha) / (rho_i A) sum_j R /
     R_ij``, largest for the lightest soil on flat ground, where an interior block of a patch
     reaches it (on square cells no slope is stiffer, its bonds being longer along the
     plane). A step at or above it blows up on flat ground; a stiffer geometry (a
@@ -57,8 +59,7 @@ def md_dt_limit(dx, dy, options, lightest_density):
     """
     area = dx * dy / options.blocks_per_cell**2
     bonds = flat_lattice_bond_sum(dx, dy, options.blocks_per_cell)
-    omega2 = 2.0 * options.youngs_modulus_pa * bonds / (lightest_density * area)
-    return 2.0 / math.sqrt(omega2)
+    return stable_dt_bound(options.youngs_modulus_pa * bonds / (lightest_density * area))
 
 
 def md_dt(dx, dy, options, lightest_density):
