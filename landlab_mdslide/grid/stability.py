@@ -44,12 +44,13 @@ def md_dt_limit(dx, dy, options, lightest_density):
     The bound ``2 / sqrt(2 max_i sum_j k_ij / m_i)`` (:func:`.md.forces.stable_dt_bound`)
     with the blocks :mod:`.patches` seeds: bond stiffness ``k_ij = E R s_ij / R_ij``
     (stiffness ``E R``, exponent 1, ``s_ij`` the thinner soil thickness ``h cos(alpha)``) and
-    mass ``m_i = rho_i h_i A``, ``A = dx dy / n^2``. The depth cancels: ``sum_j k_ij / m_i <= E cos(alpha) / (rho_i A) sum_j R /
-    R_ij``, largest for the lightest soil on flat ground, where an interior block of a patch
-    reaches it (on square cells no slope is stiffer, its bonds being longer along the
-    plane). A step at or above it blows up on flat ground; a stiffer geometry (a
-    ``topographic__slope`` field far from the surface's gradient, contacts made later) is
-    caught by the block model when the patch is seeded, before the grid changes.
+    mass ``m_i = rho_i h_i A``, ``A = dx dy / n^2``. The depth cancels: ``sum_j k_ij / m_i <=
+    E cos(alpha) / (rho_i A) sum_j R / R_ij``, largest for the lightest soil on flat ground,
+    where an interior block of a patch reaches it (on square cells no slope is stiffer, its
+    bonds being longer along the plane). A step at or above it blows up on flat ground; a
+    stiffer geometry (a ``topographic__slope`` field far from the surface's gradient, contacts
+    made later) is caught by the block model when the patch is seeded, before the grid
+    changes.
 
     Examples
     --------
