@@ -296,6 +296,14 @@ def _swatch(color, label):
     return Patch(facecolor=color, edgecolor="0.4", label=label)
 
 
+def _time_range(times):
+    """Colour range of the trigger times: their span, 1 wide about a single time, else [0, 1]."""
+    if not times.size:
+        return 0.0, 1.0
+    low, high = float(times.min()), float(times.max())
+    return (low - 0.5, high + 0.5) if low == high else (low, high)
+
+
 def plot_trigger_time_map(grid, ax=None, units="h", cmap="viridis"):
     """Map of ``landslide__trigger_time`` on a raster grid, never-triggered nodes in grey.
 
@@ -355,13 +363,7 @@ def plot_trigger_time_map(grid, ax=None, units="h", cmap="viridis"):
     triggered = np.isfinite(t) & ~closed
     never = ~triggered & ~closed
     cmap = plt.colormaps[cmap].with_extremes(bad=NEVER_TRIGGERED_COLOR)
-    if triggered.any():
-        low, high = float(t[triggered].min()), float(t[triggered].max())
-        if low == high:
-            low, high = low - 0.5, high + 0.5
-    else:
-        low, high = 0.0, 1.0
-    image = _node_image(ax, grid, t, ~triggered, cmap, Normalize(low, high))
+    image = _node_image(ax, grid, t, ~triggered, cmap, Normalize(*_time_range(t[triggered])))
     handles = []
     if never.any():
         handles.append(_swatch(NEVER_TRIGGERED_COLOR, "never triggered"))
@@ -377,6 +379,50 @@ def plot_trigger_time_map(grid, ax=None, units="h", cmap="viridis"):
         ax.set_title("trigger time: no node triggered")
     _frame(ax, grid, handles)
     return ax
+
+
+def _fs_classes(grid, fs, closed):
+    """Masks of the FS map: no data, scars, stable (inf) and the nodes the colours show."""
+    no_data = closed | np.isnan(fs) | np.isneginf(fs)
+    at = grid.at_node
+    failed = np.asarray(at["landslide__failed"] if "landslide__failed" in at else 0, dtype=bool)
+    bare = np.asarray(at["soil__depth"] <= 0) if "soil__depth" in at else True
+    scar = np.isposinf(fs) & ~no_data & failed & bare
+    stable = np.isposinf(fs) & ~no_data & ~scar
+    return no_data, scar, stable, ~no_data & ~stable & ~scar
+
+
+def _fs_overlays(ax, grid, stable, scar, no_data):
+    """Draw the scar and no-data overlays; return the legend handles of the classes there are."""
+    handles = []
+    if stable.any():
+        handles.append(_swatch(STABLE_COLOR, "stable (no soil or flat)"))
+    if scar.any():
+        _overlay(ax, grid, scar, SCAR_COLOR)
+        handles.append(_swatch(SCAR_COLOR, "scar (failed, no soil left)"))
+    if no_data.any():
+        _overlay(ax, grid, no_data, CLOSED_COLOR)
+        handles.append(_swatch(CLOSED_COLOR, "closed / no data"))
+    return handles
+
+
+def _fs_contour(ax, grid, fs_masked):
+    """Draw the FS = 1 contour of the masked node values; return its legend handle."""
+    from matplotlib.lines import Line2D
+
+    rows, cols = grid.shape
+    x0, y0 = grid.xy_of_lower_left
+    xs, ys = x0 + np.arange(cols) * grid.dx, y0 + np.arange(rows) * grid.dy
+    ax.contour(xs, ys, fs_masked.reshape(grid.shape), levels=[1.0], colors="k", linewidths=1.0)
+    return Line2D([], [], color="k", lw=1.0, label="FS = 1")
+
+
+def _fs_ticks(bar, vmin, vmax):
+    """Colorbar ticks every 0.5 (or vmin, 1, vmax when too many), the top one ">= vmax"."""
+    ticks = [v for v in np.linspace(0.0, vmax, int(round(2 * vmax)) + 1) if vmin <= v < vmax]
+    ticks = sorted({*ticks, 1.0, vmax} if len(ticks) <= 8 else {vmin, 1.0, vmax})
+    bar.set_ticks(ticks)
+    bar.set_ticklabels([f">= {v:g}" if v == vmax else f"{v:g}" for v in ticks])
 
 
 def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
@@ -428,7 +474,6 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     """
     import matplotlib.pyplot as plt
     from matplotlib.colors import TwoSlopeNorm
-    from matplotlib.lines import Line2D
 
     _raster(grid)
     vmax = float(vmax)
@@ -437,51 +482,23 @@ def plot_factor_of_safety_map(grid, ax=None, vmax=3.0, cmap="RdYlBu"):
     ax = _axes(ax)
     fs = np.asarray(grid.at_node["landslide__factor_of_safety"], dtype=float)
     closed = _closed(grid)
-    no_data = closed | np.isnan(fs) | np.isneginf(fs)
-    at = grid.at_node
-    failed = np.asarray(at["landslide__failed"] if "landslide__failed" in at else 0, dtype=bool)
-    bare = np.asarray(at["soil__depth"] <= 0) if "soil__depth" in at else True
-    scar = np.isposinf(fs) & ~no_data & failed & bare
-    stable = np.isposinf(fs) & ~no_data & ~scar
-    shown = ~no_data & ~stable & ~scar
+    no_data, scar, stable, shown = _fs_classes(grid, fs, closed)
     clipped = np.minimum(fs, vmax)
     vmin = min(0.0, float(fs[shown].min())) if shown.any() else 0.0
     cmap = plt.colormaps[cmap].with_extremes(bad=STABLE_COLOR)
     norm = TwoSlopeNorm(vcenter=1.0, vmin=vmin, vmax=vmax)
     image = _node_image(ax, grid, clipped, ~shown, cmap, norm)
-    handles = []
-    if stable.any():
-        handles.append(_swatch(STABLE_COLOR, "stable (no soil or flat)"))
-    if scar.any():
-        _overlay(ax, grid, scar, SCAR_COLOR)
-        handles.append(_swatch(SCAR_COLOR, "scar (failed, no soil left)"))
-    if no_data.any():
-        _overlay(ax, grid, no_data, CLOSED_COLOR)
-        handles.append(_swatch(CLOSED_COLOR, "closed / no data"))
+    handles = _fs_overlays(ax, grid, stable, scar, no_data)
     values = clipped[shown]
     if values.size and values.min() < 1.0 < values.max():
-        rows, cols = grid.shape
-        x0, y0 = grid.xy_of_lower_left
-        xs, ys = x0 + np.arange(cols) * grid.dx, y0 + np.arange(rows) * grid.dy
-        ax.contour(
-            xs,
-            ys,
-            np.ma.masked_array(clipped, mask=~shown).reshape(grid.shape),
-            levels=[1.0],
-            colors="k",
-            linewidths=1.0,
-        )
-        handles.append(Line2D([], [], color="k", lw=1.0, label="FS = 1"))
+        handles.append(_fs_contour(ax, grid, np.ma.masked_array(clipped, mask=~shown)))
     bar = _colorbar(
         image,
         ax,
         label="factor of safety",
         extend="max" if (fs[shown] > vmax).any() else "neither",
     )
-    ticks = [v for v in np.linspace(0.0, vmax, int(round(2 * vmax)) + 1) if vmin <= v < vmax]
-    ticks = sorted({*ticks, 1.0, vmax} if len(ticks) <= 8 else {vmin, 1.0, vmax})
-    bar.set_ticks(ticks)
-    bar.set_ticklabels([f">= {v:g}" if v == vmax else f"{v:g}" for v in ticks])
+    _fs_ticks(bar, vmin, vmax)
     below = int((shown & (fs < 1.0)).sum())
     ax.set_title(f"factor of safety: {below} of {int((~closed).sum())} nodes below 1")
     _frame(ax, grid, handles)

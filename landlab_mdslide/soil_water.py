@@ -35,6 +35,7 @@ the grid (:func:`routing_of`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -46,6 +47,15 @@ POROSITY = 0.4
 #: 1979, table 2.2); forest colluvium of the Oregon Coast Range about 1e-5 to 1e-4 m/s
 #: (Montgomery et al. 1997, Water Resour. Res. 33, 91-109).
 CONDUCTIVITY_M_PER_S = 1e-5
+
+
+class FlowNetwork(NamedTuple):
+    """The arrays of a :class:`Routing` the saturated step reads (a numba argument group)."""
+
+    order: np.ndarray
+    receivers: np.ndarray
+    proportions: np.ndarray
+    core: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -63,6 +73,11 @@ class Routing:
     proportions: np.ndarray
     core: np.ndarray
     drainage_area: np.ndarray
+
+    @property
+    def network(self) -> FlowNetwork:
+        """The flow network as one argument group for the numba step."""
+        return FlowNetwork(self.order, self.receivers, self.proportions, self.core)
 
 
 def routing_of(grid, elevation=None, flow_director="D8"):
@@ -259,10 +274,7 @@ def drain(
     # >= 0 but for round-off (1e-20), which must not reach the blocks as negative water
     recharge = np.maximum(u0 + rate * dt_s - u1 - infiltration_excess, 0.0)
     s1, store_runoff, outflow_m3 = _saturated_step(
-        routing.order,
-        routing.receivers,
-        routing.proportions,
-        core,
+        routing.network,
         np.asarray(coefficient_per_s, dtype=float),
         s0,
         recharge,
@@ -277,12 +289,13 @@ def drain(
 
 
 @numba.njit(cache=True)
-def _saturated_step(order, receivers, proportions, core, k, s0, recharge, cap, dt, area):
+def _saturated_step(network, k, s0, recharge, cap, dt, area):
     """Take one implicit Euler step of ``ds/dt = r + Q_in / A - k s``, node by node.
 
-    Upslope first, the store capped at ``cap`` (the excess runs off). Returns
-    ``(s1, runoff, outflow_m3)``.
+    Upslope first along ``network`` (a :class:`FlowNetwork`), the store capped at ``cap``
+    (the excess runs off). Returns ``(s1, runoff, outflow_m3)``.
     """
+    order, receivers, proportions, core = network
     n = s0.size
     s1 = s0.copy()
     runoff = np.zeros(n)

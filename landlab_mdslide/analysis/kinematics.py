@@ -1,4 +1,23 @@
-"""Kinematic and energetic summaries of a block-model run (an xarray record)."""
+"""Kinematic and energetic summaries of a block-model run (an xarray record).
+
+The event increments of :func:`kinetic_energy_increments` end at the peak of a rise, not at
+the record where no block moves any more: once a slide of the paper's lattice is under way
+some block is always moving (``n_moving > 0`` from the first trigger to the end of the run at
+each of the paper's viscosities, seeds 0-4 at 2000 steps and seed 0 at 15000), so that rule
+would merge every event into one; and a block at rest has no kinetic energy, so the peak
+comes no later than the moment the motion stops.
+
+Which definition can have the shapes of the paper's Table 1: its Gaussian at viscosity
+0.05 (``b1 = 25.26``, ``c1 = 3.901``, so ``sigma = sqrt(c1 / 2) = 1.40``) peaks 18
+``sigma`` away from zero. ``"absolute"`` cannot: its histogram always peaks at 0. Nor can
+``"signed"``: rises and falls alternate, so it is centred near 0 (its values sum to only
+``KE_last - KE_first``). Only ``"event"`` could, being one value per event, the energy
+that event added. With this package's preset it does not give the paper's Gaussian: on
+the 60 x 20 paper lattice (seed 0 at 15000 steps, seeds 0-4 at 2000, viscosity 0.05, 0.01
+and 0) the event histograms fall away from zero at every viscosity. Their Gaussian fits
+centre within 1.5 ``sigma`` of zero, mostly at or below it, and no viscosity turns the
+shape from Gaussian to power law.
+"""
 
 from __future__ import annotations
 
@@ -74,23 +93,8 @@ def kinetic_energy_increments(ds: xr.Dataset, definition="signed", *, retriggers
         gained); the positive-only laws of
         :func:`~landlab_mdslide.analysis.fit_distribution` drop those.
 
-      Why the peak and not the record where no block moves any more: once a slide of the
-      paper's lattice is under way some block is always moving (``n_moving > 0`` from the
-      first trigger to the end of the run at each of the paper's viscosities, seeds 0-4 at
-      2000 steps and seed 0 at 15000), so
-      that rule would merge every event into one; and a block at rest has no kinetic
-      energy, so the peak comes no later than the moment the motion stops.
-
-    Which definition can have the shapes of the paper's Table 1: its Gaussian at viscosity
-    0.05 (``b1 = 25.26``, ``c1 = 3.901``, so ``sigma = sqrt(c1 / 2) = 1.40``) peaks 18
-    ``sigma`` away from zero. ``"absolute"`` cannot: its histogram always peaks at 0. Nor can
-    ``"signed"``: rises and falls alternate, so it is centred near 0 (its values sum to only
-    ``KE_last - KE_first``). Only ``"event"`` could, being one value per event, the energy
-    that event added. With this package's preset it does not give the paper's Gaussian: on
-    the 60 x 20 paper lattice (seed 0 at 15000 steps, seeds 0-4 at 2000, viscosity 0.05, 0.01
-    and 0) the event histograms fall away from zero at every viscosity. Their Gaussian fits
-    centre within 1.5 ``sigma`` of zero, mostly at or below it, and no viscosity turns the
-    shape from Gaussian to power law.
+      Why the peak, and which definition could give the paper's Table 1: see the
+      module's docstring.
 
     Parameters
     ----------

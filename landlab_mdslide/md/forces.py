@@ -21,6 +21,13 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def _two_one(rest_over_r, exponent):
+    """Return the 2-1 law's shape ``s^2 - s``, ``s = (R/r)^b``: the one definition of the law."""
+    s = rest_over_r if exponent == 1.0 else rest_over_r**exponent
+    return s * s - s
+
+
 @njit(cache=True, error_model="numpy")
 def pair_force_per_length(inv_r, rest, stiffness, exponent):
     """:func:`pair_force` divided by ``r``, from ``1 / r``: the form the kernels use.
@@ -33,11 +40,7 @@ def pair_force_per_length(inv_r, rest, stiffness, exponent):
     >>> pair_force_per_length(1.0 / 0.5, 1.0, 10.0, 1.0) == pair_force(0.5, 1.0, 10.0, 1.0) / 0.5
     True
     """
-    if exponent == 1.0:
-        s = rest * inv_r
-    else:
-        s = (rest * inv_r) ** exponent
-    return stiffness * (s * s - s) * inv_r
+    return stiffness * _two_one(rest * inv_r, exponent) * inv_r
 
 
 @njit(cache=True, error_model="numpy")
@@ -67,11 +70,7 @@ def pair_force(r, rest, stiffness, exponent):
     >>> pair_force(0.5, 1.0, 10.0, 1.0) > 0.0 > pair_force(1.2, 1.0, 10.0, 1.0)
     True
     """
-    if exponent == 1.0:
-        s = rest / r
-    else:
-        s = (rest / r) ** exponent
-    return stiffness * (s * s - s)
+    return stiffness * _two_one(rest / r, exponent)
 
 
 @njit(cache=True, error_model="numpy")
