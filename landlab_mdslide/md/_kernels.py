@@ -865,9 +865,8 @@ def _forces_and_update_chunk(chunk, kin, blocks, bonds, ground, params, nbrs, sc
     fx, fy, moving, trigger_step = kin.fx, kin.fy, kin.moving_flags, kin.trigger_step
     vhx, vhy = scratch.vhx, scratch.vhy
     surf, walls, near = ground.zones, ground.walls, ground.near
-    # the zone map's fields read from the ground itself: a ZoneMap built here (as the other
-    # passes do) made this loop 15 % slower on static blocks (measured; numba keeps the
-    # ground's values in registers across the loop, not those of a struct built in it)
+    # the map's fields read from the ground itself: a ZoneMap built here (as in the other
+    # passes) made this loop 5-15 % slower on static blocks (measured)
     zmap, shape = ground, (surf.shape[0], surf.shape[1])
     n = x.size
     h = 0.5 * params.dt
